@@ -94,16 +94,16 @@ def time_fmpy(fmu: Path, steps: int, start: dict[str, object] | None = None) -> 
 
 
 def time_c_step(tmp: Path, steps: int, repeats: int, config: str) -> float:
-    """Nanoseconds per raw C step, from native/bench_step.c compiled with -O2; ``config``
-    is ``all`` (every source) or ``defaults``."""
-    from sinsfmu.native_build import CORE_SOURCES, NATIVE_DIR, compiler
+    """Nanoseconds per raw C step, from native/bench_step.c compiled as the FMU is;
+    ``config`` is ``all`` (every source) or ``defaults``."""
+    from sinsfmu.native_build import CORE_SOURCES, NATIVE_DIR, OPTIMISATION, compiler
 
     exe = tmp / "bench_step"
     subprocess.run(
         [
             compiler(),
             "-std=c99",
-            "-O2",
+            *OPTIMISATION,
             f"-I{NATIVE_DIR}",
             "-o",
             str(exe),

@@ -383,7 +383,8 @@ def test_fixed_parameter_cannot_change_after_initialisation(native_fmi2_path: Pa
 
 # -- FMU state ------------------------------------------------------------------------------
 def test_get_set_state_restores_the_run_exactly(native_fmi2_path: Path) -> None:
-    steps = [0.5, 0.01, 2.0] * 4
+    # changing step sizes, then a repeated one: the state is taken inside a covariance block
+    steps = [0.5, 0.01, 2.0] * 4 + [0.01] * 100
     with Instance(native_fmi2_path) as inst:
         inst.initialise({**ALL_SOURCES, "mode": 2})
         inst.run(steps)
@@ -403,25 +404,29 @@ def test_get_set_state_restores_the_run_exactly(native_fmi2_path: Path) -> None:
         moved = other.run(steps)
     np.testing.assert_array_equal(moved, first)
     assert bytes(blob[:16]) == b"SinsErrorsNative"
-    assert int.from_bytes(bytes(blob[16:20]), "little") == 1  # layout version
+    assert int.from_bytes(bytes(blob[16:20]), "little") == 2  # layout version
+    offset = int.from_bytes(bytes(blob[464:472]), "little")
+    assert 0 < offset < 64  # inside a block (sins_covariance.h)
 
 
 @pytest.mark.parametrize(
     "corrupt",
     [
         lambda b: b"SinsErrors-FMUstate\n" + b[20:],  # the Python FMU's format
-        lambda b: b[:16] + (2).to_bytes(4, "little") + b[20:],  # unknown version
+        lambda b: b[:16] + (1).to_bytes(4, "little") + b[20:],  # an older version
+        lambda b: b[:464] + (65).to_bytes(8, "little") + b[472:],  # offset past the block
+        lambda b: b[:448] + np.float64(0.0).tobytes() + b[456:],  # offset without a block
         lambda b: b[:24] + (9).to_bytes(4, "little") + b[28:],  # unknown life-cycle phase
         lambda b: b[:-8],  # truncated
         lambda b: b[:-8] + np.float64(np.nan).tobytes(),  # NaN in P
         lambda b: b"",
     ],
-    ids=["foreign", "version", "phase", "truncated", "nan", "empty"],
+    ids=["foreign", "version", "offset", "block", "phase", "truncated", "nan", "empty"],
 )
 def test_malformed_serialized_state_is_rejected(native_fmi2_path: Path, corrupt: Any) -> None:
     with Instance(native_fmi2_path) as inst:
         inst.initialise(ALL_SOURCES)
-        inst.run([0.5] * 3)
+        inst.run([0.5] * 5)  # a block is running
         state = inst.slave.getFMUstate()
         blob = bytes(inst.slave.serializeFMUstate(state))
         inst.slave.freeFMUstate(state)

@@ -14,6 +14,7 @@
 
 #include "fmi2Functions.h"
 #include "sins_instance.h"
+#include "sins_memory.h"
 
 /* The native FMU's guid; the build copies it into modelDescription.xml. Change it with
  * every change of the interface. */
@@ -112,7 +113,7 @@ fmi2Component fmi2Instantiate(fmi2String instanceName, fmi2Type fmuType, fmi2Str
         return NULL;
     }
     /* libc allocation: canNotUseMemoryManagementFunctions is declared true */
-    inst = calloc(1, sizeof *inst);
+    inst = sins_alloc(sizeof *inst);
     if (inst == NULL) {
         return NULL;
     }
@@ -132,7 +133,7 @@ fmi2Component fmi2Instantiate(fmi2String instanceName, fmi2Type fmuType, fmi2Str
                       : "the guid does not match this binary (modelDescription.xml)");
         }
         free(inst->name);
-        free(inst);
+        sins_release(inst);
         return NULL;
     }
     sins_instance_init(&inst->core);
@@ -144,7 +145,7 @@ void fmi2FreeInstance(fmi2Component c)
     Instance *inst = (Instance *)c;
     if (inst != NULL) {
         free(inst->name);
-        free(inst);
+        sins_release(inst);
     }
 }
 

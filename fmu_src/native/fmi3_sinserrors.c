@@ -93,7 +93,7 @@ fmi3Instance fmi3InstantiateCoSimulation(
         }
         return NULL;
     }
-    inst = calloc(1, sizeof *inst);
+    inst = sins_alloc(sizeof *inst);
     if (inst == NULL) {
         return NULL;
     }
@@ -104,7 +104,7 @@ fmi3Instance fmi3InstantiateCoSimulation(
     return inst;
 }
 
-void fmi3FreeInstance(fmi3Instance instance) { free(instance); }
+void fmi3FreeInstance(fmi3Instance instance) { sins_release(instance); }
 
 fmi3Status fmi3EnterInitializationMode(fmi3Instance instance, fmi3Boolean toleranceDefined,
                                        fmi3Float64 tolerance, fmi3Float64 startTime,

@@ -2,13 +2,14 @@
  * fmu_src/sinsfmu/stepper.py (same sample path for the same seed, same outputs).
  *
  * Per communication step h:  z+ = Phi z + Gamma u + S n,  n ~ N(0, I_n);
- *                            P+ = Phi P Phi^T + Qd.
+ *                            P+ = Phi P Phi^T + Qd (a block of steps at a time while h
+ *                            repeats, sins_covariance.h).
  * Random numbers (DESIGN 3.5), one Philox4x64-10 normal stream keyed by seed:
  *  1. at reset: one normal per randomly initialised bias state, in state order (turn-on
  *     biases gyro x y z, accelerometer x y z, then Gauss-Markov biases in the same order);
  *  2. per step: n normals, one per state of z in state order (see sins_model.h), including
  *     states whose row of S is zero.
- * With noise_enabled = 0 nothing is drawn: z follows its mean, P is unchanged.
+ * With noise_enabled = 0 nothing is drawn: z follows its mean; P is propagated as always.
  * Phi, Gamma, Qd, S are computed once per distinct step size (LRU cache), for the step size
  * rounded as discretize.canonical_step rounds it: a master's communication points jitter in
  * the last bits (FMPy's h = (k+1)*0.01 - k*0.01), and one nominal step must get one
@@ -18,6 +19,7 @@
 
 #include <stdint.h>
 
+#include "sins_covariance.h"
 #include "sins_discretize.h"
 #include "sins_params.h"
 #include "sins_philox.h"
@@ -41,8 +43,12 @@ enum {
 typedef struct {
     SinsParams params;
     SinsSystem sys;
-    double z[SINS_MAX_STATES];
-    double P[SINS_MAX_STATES * SINS_MAX_STATES];
+    /* v = [z; u; n] of a step, twice: a step reads work[current] and writes the next z into
+     * the other (whole lane groups, no copy); z is work[current][0 .. n-1]. */
+    double work[2][SINS_SAMPLE_COLUMNS];
+    int current;
+    SinsCovariance covariance; /* P */
+    int sigma_output[SINS_N_ERROR]; /* output index of each covariance row */
     double external[SINS_N_INPUTS]; /* external gyro x y z [rad/s], accel x y z [m/s^2] */
     double u[SINS_N_INPUTS];        /* known bias + external, held over the step */
     double time;                    /* [s] since the start of the run */
@@ -54,13 +60,15 @@ typedef struct {
     uint64_t cache_misses; /* discretisations computed (for tests of the cache) */
     double memo_raw[SINS_STEP_MEMO];       /* raw h as the master passed it [s] */
     double memo_canonical[SINS_STEP_MEMO]; /* its sins_canonical_step, 0 = empty [s] */
-    double work[2][SINS_MAX_STATES * SINS_MAX_STATES]; /* scratch of the covariance update */
 } SinsStepper;
 
 /* The step size step [s] rounded to the significant digits a master's arithmetic leaves
  * sound at time [s] (discretize.canonical_step): 16 eps (1 + |time|/step) of jitter allows
  * min(15, max(6, floor(-log10(jitter)))) digits. */
 double sins_canonical_step(double step, double time);
+
+/* v of a step reaches row SINS_PADDED - 1 of the sample columns. */
+typedef char work_vector_holds_padded_rows[SINS_SAMPLE_COLUMNS >= SINS_PADDED ? 1 : -1];
 
 /* Set up a run for validated parameters p and reset it to t = 0. */
 void sins_stepper_init(SinsStepper *s, const SinsParams *p);
@@ -75,6 +83,19 @@ void sins_stepper_set_external(SinsStepper *s, const double external[SINS_N_INPU
 /* Advance by h [s] (finite, > 0; the caller checks). Returns 0, or -1 if the
  * discretisation failed (state unchanged). */
 int sins_stepper_step(SinsStepper *s, double h);
+
+/* The model states z now (n values, sins_model.h order). */
+const double *sins_stepper_states(const SinsStepper *s);
+
+/* Set z (n values). */
+void sins_stepper_set_states(SinsStepper *s, const double *z);
+
+/* The current P (n x n, row-major) into out. */
+void sins_stepper_covariance(SinsStepper *s, double *out);
+
+/* The cached discretisation of the rounded step size h [s] (computed on a miss); NULL if
+ * the discretisation failed. */
+const SinsDiscretisation *sins_stepper_discretisation(SinsStepper *s, double h);
 
 /* Current outputs in the order of stepper.OUTPUT_NAMES. */
 void sins_stepper_outputs(const SinsStepper *s, double out[SINS_N_OUTPUTS]);

@@ -57,6 +57,39 @@ void sins_psd_sqrt(int n, const double *q, double *s, double pivot_tolerance)
     }
 }
 
+/* Entry (i, k) of [Phi Gamma S]. */
+static double transition_entry(int n, const SinsDiscretisation *d, int i, int k)
+{
+    if (k < n) {
+        return d->phi[i * n + k];
+    }
+    if (k < n + SINS_N_INPUTS) {
+        return d->gamma[i * SINS_N_INPUTS + (k - n)];
+    }
+    return d->sqrt_qd[i * n + (k - n - SINS_N_INPUTS)];
+}
+
+static void pack_sample_columns(int n, SinsDiscretisation *d)
+{
+    int k, i;
+    d->sample_columns = 0;
+    for (k = 0; k < 2 * n + SINS_N_INPUTS; ++k) {
+        double *column = d->sample_matrix + d->sample_columns * SINS_PADDED;
+        int nonzero = 0;
+        memset(column, 0, SINS_PADDED * sizeof *column);
+        for (i = 0; i < n; ++i) {
+            column[i] = transition_entry(n, d, i, k);
+            nonzero |= column[i] != 0.0;
+        }
+        if (nonzero) {
+            d->sample_source[d->sample_columns++] = k;
+        }
+        if (k == n + SINS_N_INPUTS - 1) {
+            d->sample_mean_columns = d->sample_columns;
+        }
+    }
+}
+
 int sins_discretise(const SinsSystem *sys, double h, SinsDiscretisation *out)
 {
     const int n = sys->n, m = SINS_N_INPUTS, na = sys->n + SINS_N_INPUTS, nv = 2 * sys->n;
@@ -126,17 +159,7 @@ int sins_discretise(const SinsSystem *sys, double h, SinsDiscretisation *out)
         memset(out->qd, 0, (size_t)(n * n) * sizeof *out->qd);
     }
     sins_psd_sqrt(n, out->qd, out->sqrt_qd, SINS_PIVOT_TOLERANCE);
-    out->phi_nonzeros = 0;
-    for (i = 0; i < n; ++i) {
-        for (j = 0; j < n; ++j) {
-            if (out->phi[i * n + j] != 0.0) {
-                out->phi_row[out->phi_nonzeros] = i;
-                out->phi_col[out->phi_nonzeros] = j;
-                out->phi_value[out->phi_nonzeros] = out->phi[i * n + j];
-                ++out->phi_nonzeros;
-            }
-        }
-    }
+    pack_sample_columns(n, out);
     rc = 0;
 done:
     free(aug);

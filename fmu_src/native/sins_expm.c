@@ -134,7 +134,7 @@ static int pade13(size_t n, const double *a, double *w[6], double *out)
 static int expm_unbalanced(size_t n, const double *a, double nrm, double *out)
 {
     const size_t nn = n * n;
-    double *pool = malloc(8 * nn * sizeof *pool);
+    double *pool = calloc(8 * nn, sizeof *pool); /* zeroed: GCC -O3 cannot see the fill */
     double *w[8];
     int i, rc;
     if (pool == NULL) {

@@ -26,6 +26,9 @@ void sins_params_default(SinsParams *p)
 void sins_format_double(double value, char *buf, size_t size)
 {
     int precision;
+    if (buf == NULL || size == 0) {
+        return;
+    }
     if (isnan(value)) {
         snprintf(buf, size, "nan");
         return;

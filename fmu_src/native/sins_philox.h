@@ -5,8 +5,8 @@
  * (i / 4 + 1, 0, 0, 0) (numpy increments its counter before each block). Uniform
  * u_i = ((w_i >> 11) + 1) * 2^-53 in (0, 1]. Normal pairs by Box-Muller on words
  * (2k, 2k + 1): r = sqrt(-2 log u_2k), theta = 2 pi u_2k+1, N_2k = r cos theta,
- * N_2k+1 = r sin theta. Normals are reproducible up to last-bit differences of libm's
- * log/cos/sin against numpy's. */
+ * N_2k+1 = r sin theta (sins_kernels.h). Normals are reproducible up to last-bit
+ * differences of our log/cos/sin against numpy's. */
 #ifndef SINS_PHILOX_H
 #define SINS_PHILOX_H
 
@@ -15,16 +15,21 @@
 /* One Philox4x64-10 block: out = philox(ctr, key). */
 void sins_philox4x64_10(const uint64_t ctr[4], const uint64_t key[2], uint64_t out[4]);
 
+#define SINS_NORMAL_BUFFER 64 /* normals made at a time (16 Philox blocks) */
+
 /* Sequential reader of the normal stream of one seed; the position is the index of the
- * next normal and fully defines the reader (the cached block is only a speed-up). */
+ * next normal and fully defines the reader (the buffer is only a speed-up). */
 typedef struct {
     uint64_t seed;
     uint64_t position;
-    uint64_t cached_block; /* block index held in normals[], or UINT64_MAX for none */
-    double normals[4];
+    uint64_t buffer_start; /* index of normals[0] (a multiple of 4), UINT64_MAX for none */
+    double normals[SINS_NORMAL_BUFFER];
 } SinsNormalStream;
 
 void sins_normals_init(SinsNormalStream *s, uint64_t seed);
+
+/* Move to position (the buffer is dropped). */
+void sins_normals_seek(SinsNormalStream *s, uint64_t position);
 
 /* Write the next count normals to out and advance the position by count. */
 void sins_normals_take(SinsNormalStream *s, double *out, unsigned count);

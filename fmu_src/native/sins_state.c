@@ -97,10 +97,18 @@ void sins_state_write(const SinsModel *m, unsigned char *buf)
         put_f64(buf + 400 + 8 * i, m->has_run ? m->run.external[i] : 0.0);
     }
     for (i = 0; i < n; ++i) {
-        put_f64(buf + SINS_STATE_HEADER + 8 * i, m->run.z[i]);
+        put_f64(buf + SINS_STATE_HEADER + 8 * i, sins_stepper_states(&m->run)[i]);
     }
-    for (i = 0; i < n * n; ++i) {
-        put_f64(buf + SINS_STATE_HEADER + 8 * (n + i), m->run.P[i]);
+    if (m->has_run) {
+        const SinsCovariance *c = &m->run.covariance;
+        put_f64(buf + 448, c->block_step);
+        put_f64(buf + 456, c->last_step);
+        put_u64(buf + 464, (uint64_t)c->offset);
+        for (i = 0; i < n * n; ++i) {
+            put_f64(buf + SINS_STATE_HEADER + 8 * (n + i), c->base[i]);
+        }
+    } else {
+        memset(buf + 448, 0, 24);
     }
 }
 
@@ -130,8 +138,16 @@ int sins_state_check(const unsigned char *buf, size_t size, char *msg, size_t ms
         return fail(msg, msg_size, "malformed state: unknown life-cycle phase");
     }
     for (i = 48; i < size; i += 8) {
-        if (!isfinite(get_f64(buf + i))) {
+        if (i != 464 && !isfinite(get_f64(buf + i))) { /* 464: an integer */
             return fail(msg, msg_size, "malformed state: non-finite value");
+        }
+    }
+    {
+        const double block_step = get_f64(buf + 448), last_step = get_f64(buf + 456);
+        const uint64_t offset = get_u64(buf + 464);
+        if (block_step < 0.0 || last_step < 0.0 || offset > SINS_BLOCK ||
+            (offset > 0) != (block_step > 0.0)) {
+            return fail(msg, msg_size, "malformed state: covariance block fields");
         }
     }
     return 0;
@@ -148,7 +164,7 @@ int sins_state_read(SinsModel *m, const unsigned char *buf, size_t size, char *m
         return -1;
     }
     n = get_u32(buf + 28);
-    next = malloc(sizeof *next);
+    next = sins_alloc(sizeof *next);
     if (next == NULL) {
         snprintf(msg, msg_size, "out of memory restoring the state");
         return -2;
@@ -169,7 +185,7 @@ int sins_state_read(SinsModel *m, const unsigned char *buf, size_t size, char *m
     if (next->has_run) {
         double ext[SINS_N_INPUTS];
         if (sins_params_validate(&next->params, why, sizeof why) != 0) {
-            free(next);
+            sins_release(next);
             snprintf(msg, msg_size, "malformed state: invalid parameters (%s)", why);
             return -1;
         }
@@ -179,20 +195,35 @@ int sins_state_read(SinsModel *m, const unsigned char *buf, size_t size, char *m
             sins_stepper_init(&next->run, &next->params);
         }
         if ((uint32_t)next->run.sys.n != n) {
-            free(next);
+            sins_release(next);
             return fail(msg, msg_size,
                         "state belongs to a model with different states (other parameters)");
         }
-        for (i = 0; i < n; ++i) {
-            next->run.z[i] = get_f64(buf + SINS_STATE_HEADER + 8 * i);
+        {
+            double z[SINS_MAX_STATES];
+            for (i = 0; i < n; ++i) {
+                z[i] = get_f64(buf + SINS_STATE_HEADER + 8 * i);
+            }
+            sins_stepper_set_states(&next->run, z);
         }
-        for (i = 0; i < n * n; ++i) {
-            next->run.P[i] = get_f64(buf + SINS_STATE_HEADER + 8 * (n + i));
+        {
+            double *origin = next->run.covariance.work[5];
+            const double block_step = get_f64(buf + 448);
+            const SinsDiscretisation *block = NULL;
+            for (i = 0; i < n * n; ++i) {
+                origin[i] = get_f64(buf + SINS_STATE_HEADER + 8 * (n + i));
+            }
+            if (block_step > 0.0 &&
+                (block = sins_stepper_discretisation(&next->run, block_step)) == NULL) {
+                sins_release(next);
+                return fail(msg, msg_size, "state's step size cannot be discretised");
+            }
+            sins_covariance_restore(&next->run.covariance, origin, block_step,
+                                    (int)get_u64(buf + 464), get_f64(buf + 456), block);
         }
         next->run.time = get_f64(buf + 376);
         next->run.steps = get_u64(buf + 384);
-        next->run.normals.position = get_u64(buf + 392);
-        next->run.normals.cached_block = UINT64_MAX;
+        sins_normals_seek(&next->run.normals, get_u64(buf + 392));
         for (i = 0; i < SINS_N_INPUTS; ++i) {
             ext[i] = get_f64(buf + 400 + 8 * i);
         }
@@ -207,6 +238,6 @@ int sins_state_read(SinsModel *m, const unsigned char *buf, size_t size, char *m
         memcpy(m->inputs, next->inputs, sizeof m->inputs);
         m->has_run = 0;
     }
-    free(next);
+    sins_release(next);
     return 0;
 }

@@ -1,12 +1,12 @@
 /* The complete state of one FMU instance and its serialized form (FMI get/set/serialize
  * FMU state).
  *
- * Serialized layout, version 1; all integers unsigned little-endian, all doubles IEEE 754
+ * Serialized layout, version 2; all integers unsigned little-endian, all doubles IEEE 754
  * binary64 little-endian:
  *   offset  size  field
  *   0       16    magic "SinsErrorsNative" (no terminator)
  *   16      4     version = 1
- *   20      4     total size in bytes = 448 + 8 (n + n^2)
+ *   20      4     total size in bytes = 472 + 8 (n + n^2)
  *   24      4     phase: the life-cycle code of sins_instance.h, 1 .. 4
  *   28      4     n: number of model states, 0 when there is no run (not initialised or
  *                 parameters rejected)
@@ -19,10 +19,14 @@
  *   392     8     position of the normal stream (uint64)
  *   400     48    external sensor errors last applied to the run: gyro x y z [rad/s],
  *                 accel x y z [m/s^2] (bias + noise input, as of the last doStep)
- *   448     8n    z, the model states (sins_model.h order)
- *   448+8n  8n^2  P, row-major
+ *   448     8     step size of the running covariance block [s], 0 for none
+ *   456     8     step size of the last step [s], 0 for none
+ *   464     8     steps taken in the running block (uint64, 0 .. 64)
+ *   472     8n    z, the model states (sins_model.h order)
+ *   472+8n  8n^2  origin P0 of the running block (P itself when none runs), row-major;
+ *                 with the three fields above it fixes every later P (sins_covariance.h)
  * A blob is rejected (nothing changes) when its magic, version, size or phase is wrong, a value
- * is not finite, its parameters are invalid while it holds a run, or n does not match the
+ * is not finite, the block fields are inconsistent, its parameters are invalid while it holds a run, or n does not match the
  * model its parameters define. Restoring executes nothing from the bytes. */
 #ifndef SINS_STATE_H
 #define SINS_STATE_H
@@ -33,8 +37,8 @@
 #include "sins_core.h"
 #include "sins_variables.h"
 
-#define SINS_STATE_VERSION 1u
-#define SINS_STATE_HEADER 448u
+#define SINS_STATE_VERSION 2u
+#define SINS_STATE_HEADER 472u
 
 typedef struct {
     uint32_t phase;

@@ -42,12 +42,15 @@ MODEL_IDENTIFIER = "SinsErrors"
 PLATFORM = "linux64"
 FMI3_PLATFORM = "x86_64-linux"
 CORE_SOURCES = (
+    "sins_memory.c",
     "sins_linalg.c",
     "sins_expm.c",
+    "sins_kernels.c",
     "sins_philox.c",
     "sins_params.c",
     "sins_model.c",
     "sins_discretize.c",
+    "sins_covariance.c",
     "sins_core.c",
     "sins_variables.c",
     "sins_state.c",
@@ -57,19 +60,26 @@ CORE_SOURCES = (
 FMI2_SOURCES = (*CORE_SOURCES, "fmi2_sinserrors.c")
 FMI3_SOURCES = (*CORE_SOURCES, "fmi3_sinserrors.c", "fmi3_unsupported.c")
 HEADERS = (
+    "sins_memory.h",
     "sins_linalg.h",
     "sins_expm.h",
+    "sins_kernels.h",
+    "sins_kernels_body.h",
     "sins_philox.h",
     "sins_params.h",
     "sins_model.h",
     "sins_discretize.h",
+    "sins_covariance.h",
     "sins_core.h",
     "sins_variables.h",
     "sins_state.h",
     "sins_instance.h",
 )
 FMI3_HEADERS = (*HEADERS, "fmi3_face.h")
-CFLAGS = ("-std=c99", "-O2", "-Wall", "-Wextra", "-Werror", "-fPIC", "-shared")
+OPTIMISATION = ("-O3", "-fno-math-errno", "-ffp-contract=fast")
+"""-O3 vectorises the per-step kernels; sqrt needs no errno (its arguments are >= 0), and
+fused multiply-adds are allowed (the x86-64-v3/v4 versions of sins_kernels.c use them)."""
+CFLAGS = ("-std=c99", *OPTIMISATION, "-Wall", "-Wextra", "-Werror", "-fPIC", "-shared")
 HIDDEN = "-fvisibility=hidden"
 """Only the FMI functions (FMI2_Export) leave the shared library: no clash with other FMUs."""
 

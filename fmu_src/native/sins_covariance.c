@@ -1,0 +1,269 @@
+/* Block propagation of the covariance (see sins_covariance.h). */
+#include "sins_covariance.h"
+
+#include <math.h>
+#include <string.h>
+
+
+#define MAXN SINS_MAX_STATES
+
+/* Nonzeros of the n x n matrix a by rows: columns col[start[i] .. start[i+1]-1] of row i. */
+typedef struct {
+    int start[MAXN + 1];
+    int col[MAXN * MAXN];
+} Pattern;
+
+/* Branch-free: whether an entry is zero is unpredictable, and mispredictions cost more
+ * than the stores. */
+static void pattern_of(int n, const double *a, Pattern *p)
+{
+    int i, j, count = 0;
+    for (i = 0; i < n; ++i) {
+        p->start[i] = count;
+        for (j = 0; j < n; ++j) {
+            p->col[count] = j;
+            count += a[i * n + j] != 0.0;
+        }
+    }
+    p->start[n] = count;
+}
+
+/* out = a b for n x n matrices, over the nonzeros of a; out must not alias b. */
+static void sparse_multiply(int n, const double *a, const Pattern *pa, const double *b,
+                            double *out)
+{
+    double padded[MAXN * SINS_PADDED] = {0.0};
+    int k;
+    for (k = 0; k < n; ++k) {
+        memcpy(padded + k * SINS_PADDED, b + k * n, (size_t)n * sizeof *b);
+    }
+    sins_kernel_sparse_rows(n, a, pa->start, pa->col, padded, out);
+}
+
+/* out = a m a^T + q for symmetric m and q, exactly symmetric, as a (a m)^T + q; out must
+ * not alias m or work (2 n x n scratch). */
+static void sandwich(int n, const double *a, const double *m, const double *q, double *out,
+                     double *work)
+{
+    static const Pattern empty;
+    Pattern pa = empty;
+    double *am = work, *transposed = work + MAXN * MAXN;
+    int i, j;
+    pattern_of(n, a, &pa);
+    sparse_multiply(n, a, &pa, m, am);
+    for (i = 0; i < n; ++i) {
+        for (j = 0; j < n; ++j) {
+            transposed[j * n + i] = am[i * n + j];
+        }
+    }
+    sparse_multiply(n, a, &pa, transposed, out);
+    for (i = 0; i < n; ++i) {
+        for (j = 0; j < i; ++j) {
+            out[i * n + j] += q[i * n + j];
+            out[j * n + i] = out[i * n + j];
+        }
+        out[i * n + i] += q[i * n + i];
+    }
+}
+
+/* The 1-sigma of the block's steps from its origin p0 into sigma_stack[j][r]: the quadratic
+ * forms a p0 a^T of the rows a = A_j[r], over the upper nonzeros (c, c2) of p0 with weight
+ * p0 on the diagonal and 2 p0 off it. */
+static void block_sigmas(int n, int m, const double *p0, const SinsBlockOperators *ops,
+                         double *sigma_stack)
+{
+    int col[MAXN * MAXN], start[MAXN + 1], count = 0, c, c2;
+    double weight[MAXN * MAXN];
+    for (c = 0; c < n; ++c) { /* branch-free, as pattern_of */
+        start[c] = count;
+        weight[count] = p0[c * n + c];
+        col[count] = c;
+        count += p0[c * n + c] != 0.0;
+        for (c2 = c + 1; c2 < n; ++c2) {
+            weight[count] = 2.0 * p0[c * n + c2];
+            col[count] = c2;
+            count += p0[c * n + c2] != 0.0;
+        }
+    }
+    start[n] = count;
+    sins_kernel_block_sigmas(n, m, start, col, weight, ops->a_rows, ops->q_diag, sigma_stack,
+                             SINS_N_ERROR);
+}
+
+/* A_j, Q_j for j = 1 .. last into a, q: A_1 = Phi, Q_1 = Qd, A_j+1 = Phi A_j,
+ * Q_j+1 = Phi Q_j Phi^T + Qd. Calls record(j, a, q, context) after each j when given.
+ * work holds 3 n x n scratch matrices (stride MAXN * MAXN). */
+static void powers(int n, const double *phi, const double *qd, int last, double *a, double *q,
+                   double *work, void (*record)(int, const double *, const double *, void *),
+                   void *context)
+{
+    static const Pattern empty;
+    Pattern pphi = empty;
+    int j;
+    const size_t bytes = (size_t)(n * n) * sizeof *a;
+    pattern_of(n, phi, &pphi);
+    memcpy(a, phi, bytes);
+    memcpy(q, qd, bytes);
+    for (j = 1;; ++j) {
+        if (record != NULL) {
+            record(j, a, q, context);
+        }
+        if (j == last) {
+            return;
+        }
+        sparse_multiply(n, phi, &pphi, a, work);
+        memcpy(a, work, bytes);
+        sandwich(n, phi, q, qd, work, work + MAXN * MAXN);
+        memcpy(q, work, bytes);
+    }
+}
+
+typedef struct {
+    const SinsCovariance *c;
+    SinsBlockOperators *ops;
+} Recorder;
+
+static void record_rows(int j, const double *a, const double *q, void *context)
+{
+    const Recorder *rec = context;
+    const int n = rec->c->n;
+    int r, k;
+    for (r = 0; r < rec->c->m; ++r) {
+        const int row = rec->c->rows[r];
+        for (k = 0; k < n; ++k) {
+            rec->ops->a_rows[(r * MAXN + k) * SINS_BLOCK + (j - 1)] = a[row * n + k];
+        }
+        rec->ops->q_diag[r * SINS_BLOCK + (j - 1)] = q[row * n + row];
+    }
+}
+
+/* The slot holding the operators of d->step, computed into the next slot if none does. */
+static int operators(SinsCovariance *c, const SinsDiscretisation *d)
+{
+    const size_t bytes = (size_t)(c->n * c->n) * sizeof(double);
+    int slot;
+    Recorder rec;
+    SinsBlockOperators *ops;
+    for (slot = 0; slot < SINS_BLOCK_CACHE; ++slot) {
+        if (c->ops[slot].step == d->step) {
+            return slot;
+        }
+    }
+    slot = c->next_slot;
+    c->next_slot = (slot + 1) % SINS_BLOCK_CACHE;
+    ops = &c->ops[slot];
+    ops->step = d->step;
+    memcpy(ops->phi, d->phi, bytes);
+    memcpy(ops->qd, d->qd, bytes);
+    rec.c = c;
+    rec.ops = ops;
+    powers(c->n, d->phi, d->qd, SINS_BLOCK, ops->a_end, ops->q_end, c->work[0], record_rows,
+           &rec);
+    return slot;
+}
+
+static void refresh_base_sigma(SinsCovariance *c)
+{
+    int r;
+    for (r = 0; r < c->m; ++r) {
+        const int row = c->rows[r];
+        c->sigma_base[r] = sqrt(fabs(c->base[row * c->n + row]));
+    }
+}
+
+void sins_covariance_init(SinsCovariance *c, int n, const int *rows, int m)
+{
+    int slot;
+    c->n = n;
+    c->m = m;
+    memcpy(c->rows, rows, (size_t)m * sizeof *rows);
+    for (slot = 0; slot < SINS_BLOCK_CACHE; ++slot) {
+        c->ops[slot].step = 0.0;
+    }
+    c->next_slot = 0;
+    c->block_slot = -1;
+    c->offset = 0;
+    c->block_step = c->last_step = 0.0;
+}
+
+void sins_covariance_reset(SinsCovariance *c, const double *p0)
+{
+    memcpy(c->base, p0, (size_t)(c->n * c->n) * sizeof *p0);
+    c->block_step = c->last_step = 0.0;
+    c->offset = 0;
+    c->block_slot = -1;
+    refresh_base_sigma(c);
+}
+
+const double *sins_covariance_sigma(const SinsCovariance *c)
+{
+    return c->offset ? c->sigma_stack + (c->offset - 1) * SINS_N_ERROR : c->sigma_base;
+}
+
+/* P at offset steps into the block of the operators in slot (offset >= 1) into out (not
+ * work[0 .. 4], which it uses). */
+static void block_matrix(SinsCovariance *c, int slot, int offset, double *out)
+{
+    const SinsBlockOperators *ops = &c->ops[slot];
+    const int n = c->n;
+    const double *a = ops->a_end, *q = ops->q_end;
+    if (offset < SINS_BLOCK) {
+        powers(n, ops->phi, ops->qd, offset, c->work[3], c->work[4], c->work[0], NULL, NULL);
+        a = c->work[3];
+        q = c->work[4];
+    }
+    sandwich(n, a, c->base, q, out, c->work[0]);
+}
+
+static void start_block(SinsCovariance *c, int slot)
+{
+    block_sigmas(c->n, c->m, c->base, &c->ops[slot], c->sigma_stack);
+    c->block_slot = slot;
+    c->block_step = c->ops[slot].step;
+}
+
+void sins_covariance_matrix(SinsCovariance *c, double *out)
+{
+    if (c->offset == 0) {
+        memcpy(out, c->base, (size_t)(c->n * c->n) * sizeof *out);
+    } else {
+        block_matrix(c, c->block_slot, c->offset, out);
+    }
+}
+
+void sins_covariance_step(SinsCovariance *c, const SinsDiscretisation *d)
+{
+    const double h = d->step;
+    if (h == c->block_step && c->offset < SINS_BLOCK) {
+        ++c->offset;
+    } else if (h == c->last_step) {
+        /* a block ends here only when it is used up, so its operators are those of h */
+        if (c->offset) {
+            block_matrix(c, c->block_slot, c->offset, c->work[5]);
+            memcpy(c->base, c->work[5], (size_t)(c->n * c->n) * sizeof *c->base);
+        }
+        start_block(c, operators(c, d));
+        c->offset = 1;
+    } else {
+        double *current = c->work[5];
+        sins_covariance_matrix(c, current);
+        sandwich(c->n, d->phi, current, d->qd, c->base, c->work[0]);
+        c->block_step = 0.0;
+        c->block_slot = -1;
+        c->offset = 0;
+        refresh_base_sigma(c);
+    }
+    c->last_step = h;
+}
+
+void sins_covariance_restore(SinsCovariance *c, const double *origin, double block_step,
+                             int offset, double last_step, const SinsDiscretisation *block)
+{
+    sins_covariance_reset(c, origin);
+    c->last_step = last_step;
+    if (offset > 0) {
+        (void)block_step; /* == block->step */
+        start_block(c, operators(c, block));
+        c->offset = offset;
+    }
+}

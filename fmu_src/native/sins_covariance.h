@@ -1,0 +1,73 @@
+/* Covariance of one run, P+ = Phi P Phi^T + Qd, propagated a block of steps at a time: a
+ * port of fmu_src/sinsfmu/covariance.py (same blocks, same restorable state).
+ *
+ * While the step size h repeats, P after j more steps is A_j P0 A_j^T + Q_j with
+ * A_j = Phi^j and Q_j = sum_{i<j} Phi^i Qd Phi^iT (exact algebra). The outputs need only
+ * the variances of the navigation errors, so a block of SINS_BLOCK steps needs, per row r
+ * and step j, the quadratic form a P0 a^T of the row a = A_j[r]: computed for the whole
+ * block at once, the steps of the block in the vector lanes, over the nonzeros of P0 only
+ * (sensor states are mutually uncorrelated, so most of P0 is zero). The full P is formed
+ * at the block's end and when asked for.
+ *
+ * A block starts when a step size is used twice in a row; any other step size takes one
+ * ordinary step. The block depends only on its origin P0, h and the offset in it, so those
+ * (with the last step size) restore a run that continues bit for bit. The structure holds
+ * no pointers: copying it copies the covariance. */
+#ifndef SINS_COVARIANCE_H
+#define SINS_COVARIANCE_H
+
+#include "sins_discretize.h"
+#include "sins_kernels.h"
+
+#define SINS_BLOCK_CACHE 2  /* step sizes whose block operators are kept */
+
+/* A_j rows and Q_j diagonals for j = 1 .. SINS_BLOCK, and A, Q of the whole block, for
+ * one step size (with its Phi and Qd, from which any A_j, Q_j is recomputed). */
+typedef struct {
+    double step;                                                 /* h [s]; 0 = empty slot */
+    double phi[SINS_MAX_STATES * SINS_MAX_STATES];
+    double qd[SINS_MAX_STATES * SINS_MAX_STATES];
+    double a_rows[SINS_N_ERROR * SINS_MAX_STATES * SINS_BLOCK] SINS_ALIGNED; /* [r][c][j-1] */
+    double q_diag[SINS_N_ERROR * SINS_BLOCK];                   /* [r][j - 1] */
+    double a_end[SINS_MAX_STATES * SINS_MAX_STATES];            /* Phi^SINS_BLOCK */
+    double q_end[SINS_MAX_STATES * SINS_MAX_STATES];            /* Q_SINS_BLOCK */
+} SinsBlockOperators;
+
+typedef struct {
+    int n;                      /* states */
+    int m;                      /* rows whose 1-sigma is kept */
+    int rows[SINS_N_ERROR];     /* their state indices */
+    double base[SINS_MAX_STATES * SINS_MAX_STATES]; /* P0: origin of the running block */
+    double block_step;          /* h of the running block [s]; 0 = none */
+    double last_step;           /* h of the last step [s]; 0 = none */
+    int offset;                 /* steps taken in the running block, 0 .. SINS_BLOCK */
+    int block_slot;             /* operators of the running block */
+    int next_slot;              /* slot the next new step size takes */
+    SinsBlockOperators ops[SINS_BLOCK_CACHE];
+    double sigma_stack[SINS_BLOCK * SINS_N_ERROR]; /* [j - 1][r] of the running block */
+    double sigma_base[SINS_N_ERROR];               /* of the base itself */
+    double work[6][SINS_MAX_STATES * SINS_MAX_STATES]; /* scratch */
+} SinsCovariance;
+
+/* Set up for n states and the m rows rows[0 .. m-1]; no block operators yet. */
+void sins_covariance_init(SinsCovariance *c, int n, const int *rows, int m);
+
+/* Start again from p0 (n x n, row-major); block operators are kept. */
+void sins_covariance_reset(SinsCovariance *c, const double *p0);
+
+/* Advance by one step of d->step with d's Phi and Qd. */
+void sins_covariance_step(SinsCovariance *c, const SinsDiscretisation *d);
+
+/* The 1-sigma of the m rows now (in the order of rows). */
+const double *sins_covariance_sigma(const SinsCovariance *c);
+
+/* The current P into out (n x n; out must not be c->work). */
+void sins_covariance_matrix(SinsCovariance *c, double *out);
+
+/* Restore: P0 = origin (copied first, so it may be a work matrix of c), the running block (block_step, offset; block the discretisation
+ * of block_step when offset > 0) and the last step size. The caller checks the values:
+ * 0 <= offset <= SINS_BLOCK, offset > 0 exactly when block_step > 0. */
+void sins_covariance_restore(SinsCovariance *c, const double *origin, double block_step,
+                             int offset, double last_step, const SinsDiscretisation *block);
+
+#endif

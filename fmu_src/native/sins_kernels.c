@@ -1,0 +1,153 @@
+/* The kernels of sins_kernels_body.h for each instruction set, and the choice among them. */
+#include "sins_kernels.h"
+
+#include <math.h>
+#include <string.h>
+
+#include "sins_model.h"
+
+typedef char padded_rows_hold_the_states[SINS_PADDED >= SINS_MAX_STATES ? 1 : -1];
+
+static const double TWO_52 = 4503599627370496.0;
+static const double TWO_M53 = 1.0 / 9007199254740992.0;
+static const double TAU = 6.283185307179586; /* float64 2 pi, as Python's math.tau */
+/* fdlibm e_log.c */
+static const double LN2_HI = 6.93147180369123816490e-01, LN2_LO = 1.90821492927058770002e-10;
+static const double LG1 = 6.666666666666735130e-01, LG2 = 3.999999999940941908e-01,
+                    LG3 = 2.857142874366239149e-01, LG4 = 2.222219843214978396e-01,
+                    LG5 = 1.818357216161805012e-01, LG6 = 1.531383769920937332e-01,
+                    LG7 = 1.479819860511658591e-01;
+/* fdlibm k_sin.c and k_cos.c, on [-pi/4, pi/4] */
+static const double S1 = -1.66666666666666324348e-01, S2 = 8.33333333332248946124e-03,
+                    S3 = -1.98412698298579493134e-04, S4 = 2.75573137070700676789e-06,
+                    S5 = -2.50507602534068634195e-08, S6 = 1.58969099521155010221e-10;
+static const double C1 = 4.16666666666666019037e-02, C2 = -1.38888888888741095749e-03,
+                    C3 = 2.48015872894767294178e-05, C4 = -2.75573143513906633035e-07,
+                    C5 = 2.08757232129817482790e-09, C6 = -1.13596475577881948265e-11;
+
+#if defined(__GNUC__) && !defined(__clang__) && defined(__x86_64__) && \
+    !defined(SINS_NO_MULTIVERSION)
+#define SINS_MULTIVERSION 1
+
+#pragma GCC push_options
+#pragma GCC target("arch=x86-64-v4")
+#define SINS_KERNEL(name) v4_##name
+#define SINS_LANE_BYTES 64
+#define SINS_SAMPLE_SETS 2
+#include "sins_kernels_body.h"
+#undef SINS_KERNEL
+#undef SINS_LANE_BYTES
+#undef SINS_SAMPLE_SETS
+#pragma GCC pop_options
+
+#pragma GCC push_options
+#pragma GCC target("arch=x86-64-v3")
+#define SINS_KERNEL(name) v3_##name
+#define SINS_LANE_BYTES 32
+#define SINS_SAMPLE_SETS 1
+#include "sins_kernels_body.h"
+#undef SINS_KERNEL
+#undef SINS_LANE_BYTES
+#undef SINS_SAMPLE_SETS
+#pragma GCC pop_options
+#else
+#define SINS_MULTIVERSION 0
+#endif
+
+#define SINS_KERNEL(name) baseline_##name
+#if defined(__GNUC__)
+#define SINS_LANE_BYTES 16
+#else
+#define SINS_LANE_BYTES 8
+#endif
+#define SINS_SAMPLE_SETS 1
+#include "sins_kernels_body.h"
+#undef SINS_KERNEL
+#undef SINS_LANE_BYTES
+#undef SINS_SAMPLE_SETS
+
+static int forced_isa = -1;
+
+static int cpu_runs(int isa)
+{
+#if SINS_MULTIVERSION
+    __builtin_cpu_init();
+    if (isa == SINS_ISA_X86_64_V4) {
+        return __builtin_cpu_supports("x86-64-v4") != 0;
+    }
+    if (isa == SINS_ISA_X86_64_V3) {
+        return __builtin_cpu_supports("x86-64-v3") != 0;
+    }
+#endif
+    return isa == SINS_ISA_BASELINE;
+}
+
+int sins_kernel_isa(void)
+{
+    if (forced_isa >= 0) {
+        return forced_isa;
+    }
+    return cpu_runs(SINS_ISA_X86_64_V4)   ? SINS_ISA_X86_64_V4
+           : cpu_runs(SINS_ISA_X86_64_V3) ? SINS_ISA_X86_64_V3
+                                          : SINS_ISA_BASELINE;
+}
+
+int sins_kernel_force_isa(int isa)
+{
+    if (isa >= 0 && !cpu_runs(isa)) {
+        return -1;
+    }
+    forced_isa = isa;
+    return 0;
+}
+
+#if SINS_MULTIVERSION
+#define DISPATCH(name, args)                                                                   \
+    switch (sins_kernel_isa()) {                                                              \
+    case SINS_ISA_X86_64_V4:                                                                  \
+        v4_##name args;                                                                       \
+        return;                                                                               \
+    case SINS_ISA_X86_64_V3:                                                                  \
+        v3_##name args;                                                                       \
+        return;                                                                               \
+    default:                                                                                  \
+        baseline_##name args;                                                                 \
+    }
+#else
+#define DISPATCH(name, args) baseline_##name args;
+#endif
+
+void sins_kernel_sample(int count, const double *columns, const int *source, const double *v,
+                        double *z_next)
+{
+    DISPATCH(sample, (count, columns, source, v, z_next))
+}
+
+void sins_kernel_sparse_rows(int n, const double *a, const int *start, const int *col,
+                             const double *b_padded, double *out)
+{
+    DISPATCH(sparse_rows, (n, a, start, col, b_padded, out))
+}
+
+void sins_kernel_block_sigmas(int n, int m, const int *start, const int *col,
+                              const double *weight, const double *a_rows, const double *q_diag,
+                              double *out, int sigma_stride)
+{
+    DISPATCH(block_sigmas, (n, m, start, col, weight, a_rows, q_diag, out, sigma_stride))
+}
+
+void sins_kernel_box_muller(unsigned count, const uint64_t *radius_words,
+                            const uint64_t *angle_words, double *first, double *second)
+{
+    DISPATCH(box_muller, (count, radius_words, angle_words, first, second))
+}
+
+double sins_kernel_log_u53(uint64_t m)
+{
+    return baseline_log_uniform((double)m * TWO_M53);
+}
+
+void sins_kernel_sincos_turns_u53(uint64_t m, double *cosine, double *sine)
+{
+    baseline_sincos_turns((double)m * TWO_M53, cosine, sine);
+}

@@ -1,0 +1,62 @@
+/* The per-step inner loops, compiled for several instruction sets and chosen at run time.
+ *
+ * sins_kernels_body.h is compiled once per instruction set, with vectors of that set's
+ * width: on x86-64 with GCC for x86-64-v4 (AVX-512), x86-64-v3 (AVX2 + FMA) and the
+ * baseline (SSE2), and each call runs the best one the CPU supports (the CPU's features as
+ * GCC's __builtin_cpu_supports reports them, OS support for the registers included);
+ * elsewhere once, for the compiler's target. The versions differ only in the last bits
+ * (fused multiply-adds, sums in another order), never in the algorithm.
+ *
+ * Row-padded operands: a column or row of SINS_PADDED doubles holds a model vector (at most
+ * SINS_MAX_STATES entries) in whole vectors, with zeros after it. */
+#ifndef SINS_KERNELS_H
+#define SINS_KERNELS_H
+
+#include <stdint.h>
+
+#define SINS_PADDED 32 /* >= SINS_MAX_STATES, a multiple of every vector width */
+#define SINS_BLOCK 64  /* steps per covariance block (sins_covariance.h) */
+
+/* z_next[0 .. SINS_PADDED-1] = sum over k < count of v[source[k]] columns[k], for
+ * row-padded columns (column k at columns + k SINS_PADDED). */
+void sins_kernel_sample(int count, const double *columns, const int *source, const double *v,
+                        double *z_next);
+
+/* out = a b for n x n matrices (out row-major n x n), over the nonzeros of a:
+ * row i's are the columns col[start[i] .. start[i+1]-1]; b row-padded (row k at
+ * b_padded + k SINS_PADDED). */
+void sins_kernel_sparse_rows(int n, const double *a, const int *start, const int *col,
+                             const double *b_padded, double *out);
+
+/* For each of m rows r and step j < SINS_BLOCK of a block: variance[r][j] =
+ * q_diag[r][j] + sum over c of a_c sum over e in start[c] .. start[c+1]-1 of
+ * weight[e] a_col[e], with a = a_rows + r SINS_MAX_STATES SINS_BLOCK, a_c its row c (the
+ * SINS_BLOCK steps of entry c), and out[j][r] (stride sigma_stride) = sqrt(|variance|). */
+void sins_kernel_block_sigmas(int n, int m, const int *start, const int *col,
+                              const double *weight, const double *a_rows, const double *q_diag,
+                              double *out, int sigma_stride);
+
+/* Box-Muller (sins_philox.h) of count pairs of raw words: first[i], second[i] are the two
+ * normals of (radius_words[i], angle_words[i]). log, cos and sin are our own (the fdlibm
+ * kernels, whose polynomials are accurate to < 1 ulp on the reduced ranges), because
+ * libm's scalar calls cost more than the rest of a model step; the reductions are exact
+ * (log from the bits of u, the angle in turns before it is multiplied by 2 pi). */
+void sins_kernel_box_muller(unsigned count, const uint64_t *radius_words,
+                            const uint64_t *angle_words, double *first, double *second);
+
+/* The baseline kernels' log u and cos, sin of 2 pi u, for u = m 2^-53, 1 <= m <= 2^53
+ * (for tests against libm). */
+double sins_kernel_log_u53(uint64_t m);
+void sins_kernel_sincos_turns_u53(uint64_t m, double *cosine, double *sine);
+
+/* Instruction sets: the versions built and the one in use. */
+enum { SINS_ISA_BASELINE = 0, SINS_ISA_X86_64_V3 = 3, SINS_ISA_X86_64_V4 = 4 };
+
+/* The version the kernels run: the best supported, or the one forced. */
+int sins_kernel_isa(void);
+
+/* Force a version (for tests; -1 = choose by the CPU again). Returns 0, or -1 when that
+ * version is not built or the CPU cannot run it. Not for concurrent use. */
+int sins_kernel_force_isa(int isa);
+
+#endif

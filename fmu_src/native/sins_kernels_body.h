@@ -1,0 +1,196 @@
+/* One instruction set's kernels (see sins_kernels.h). Included by sins_kernels.c once per
+ * set, with SINS_KERNEL(name) naming its functions, SINS_LANE_BYTES its vector width in
+ * bytes (8: plain doubles) and SINS_SAMPLE_SETS the number of accumulator sets of the
+ * sample kernel; no include guard, on purpose.
+ *
+ * Accumulators are GCC/Clang vector values, which stay in registers; a double array is read
+ * as vectors through a cast (vector types alias their element type; aligned(8) makes the
+ * loads unaligned ones). */
+
+#if SINS_LANE_BYTES > 8
+typedef double SINS_KERNEL(Lanes) __attribute__((vector_size(SINS_LANE_BYTES), aligned(8)));
+#else
+typedef double SINS_KERNEL(Lanes);
+#endif
+#define LANES SINS_KERNEL(Lanes)
+#define LANE_WIDTH (SINS_LANE_BYTES / 8)
+
+static void SINS_KERNEL(sample)(int count, const double *restrict columns,
+                                const int *restrict source, const double *restrict v,
+                                double *restrict z_next)
+{
+    /* several sets, so that consecutive columns do not wait on each other's additions */
+    enum { GROUPS = SINS_PADDED / LANE_WIDTH, SETS = SINS_SAMPLE_SETS };
+    LANES acc[SETS][GROUPS];
+    int k = 0, set, g;
+    memset(acc, 0, sizeof acc);
+    for (; k + SETS <= count; k += SETS) {
+        for (set = 0; set < SETS; ++set) {
+            const double x = v[source[k + set]];
+            const LANES *column = (const LANES *)(columns + (k + set) * SINS_PADDED);
+            for (g = 0; g < GROUPS; ++g) {
+                acc[set][g] += x * column[g];
+            }
+        }
+    }
+    for (; k < count; ++k) {
+        const double x = v[source[k]];
+        const LANES *column = (const LANES *)(columns + k * SINS_PADDED);
+        for (g = 0; g < GROUPS; ++g) {
+            acc[0][g] += x * column[g];
+        }
+    }
+    for (set = 1; set < SETS; ++set) {
+        for (g = 0; g < GROUPS; ++g) {
+            acc[0][g] += acc[set][g];
+        }
+    }
+    memcpy(z_next, acc[0], sizeof acc[0]);
+}
+
+static void SINS_KERNEL(sparse_rows)(int n, const double *restrict a, const int *restrict start,
+                                     const int *restrict col, const double *restrict b_padded,
+                                     double *restrict out)
+{
+    enum { GROUPS = SINS_PADDED / LANE_WIDTH };
+    int i, e, g;
+    for (i = 0; i < n; ++i) {
+        LANES row[GROUPS];
+        memset(row, 0, sizeof row);
+        for (e = start[i]; e < start[i + 1]; ++e) {
+            const double x = a[i * n + col[e]];
+            const LANES *source = (const LANES *)(b_padded + col[e] * SINS_PADDED);
+            for (g = 0; g < GROUPS; ++g) {
+                row[g] += x * source[g];
+            }
+        }
+        memcpy(out + i * n, row, (size_t)n * sizeof *out);
+    }
+}
+
+static void SINS_KERNEL(block_sigmas)(int n, int m, const int *restrict start,
+                                      const int *restrict col, const double *restrict weight,
+                                      const double *restrict a_rows,
+                                      const double *restrict q_diag, double *restrict out,
+                                      int sigma_stride)
+{
+    /* a chunk of steps in 8 vectors: 8 independent sums in flight, and few enough registers
+     * for every instruction set */
+    enum { CHUNK = 8 * LANE_WIDTH };
+    int r, j0, c, e, g, l;
+    for (r = 0; r < m; ++r) {
+        const double *a = a_rows + r * SINS_MAX_STATES * SINS_BLOCK;
+        for (j0 = 0; j0 < SINS_BLOCK; j0 += CHUNK) {
+            LANES v[8];
+            double variance[CHUNK];
+            memcpy(v, q_diag + r * SINS_BLOCK + j0, sizeof v);
+            for (c = 0; c < n; ++c) {
+                const LANES *a_c = (const LANES *)(a + c * SINS_BLOCK + j0);
+                LANES t[8];
+                if (start[c] == start[c + 1]) {
+                    continue;
+                }
+                memset(t, 0, sizeof t);
+                for (e = start[c]; e < start[c + 1]; ++e) {
+                    const double w = weight[e];
+                    const LANES *a_e = (const LANES *)(a + col[e] * SINS_BLOCK + j0);
+                    for (g = 0; g < 8; ++g) {
+                        t[g] += w * a_e[g];
+                    }
+                }
+                for (g = 0; g < 8; ++g) {
+                    v[g] += a_c[g] * t[g];
+                }
+            }
+            memcpy(variance, v, sizeof variance);
+            for (l = 0; l < CHUNK; ++l) {
+                /* a variance >= 0 up to rounding; fabs keeps a rounding residue from a NaN */
+                out[(j0 + l) * sigma_stride + r] = sqrt(fabs(variance[l]));
+            }
+        }
+    }
+}
+
+/* -- Box-Muller ---------------------------------------------------------------------------- */
+
+/* The double of an integer v < 2^52, exactly, from its bits (no integer conversion, which
+ * AVX2 lacks for 64-bit lanes). */
+static inline double SINS_KERNEL(small_integer)(uint64_t v)
+{
+    const uint64_t bits = 0x4330000000000000ULL | v; /* 2^52 + v */
+    double d;
+    memcpy(&d, &bits, sizeof d);
+    return d - TWO_52;
+}
+
+/* u = ((w >> 11) + 1) 2^-53 exactly: the 53-bit integer in two exact halves. */
+static inline double SINS_KERNEL(uniform)(uint64_t w)
+{
+    const uint64_t m = (w >> 11) + 1; /* 1 .. 2^53 */
+    return (SINS_KERNEL(small_integer)(m >> 26) * 67108864.0 +
+            SINS_KERNEL(small_integer)(m & 0x3FFFFFFULL)) *
+           TWO_M53;
+}
+
+/* log u for u in [2^-53, 1]: u = 2^k (1 + f) with 1 + f in [sqrt(1/2), sqrt(2)), exactly,
+ * from the bits of u; then fdlibm's log(1 + f) = f - f^2/2 + s (f^2/2 + R(s^2)),
+ * s = f / (2 + f). */
+static inline double SINS_KERNEL(log_uniform)(double u)
+{
+    uint64_t bits, mantissa;
+    double x, k, f, s, z, w, t1, t2, hfsq;
+    int big;
+    memcpy(&bits, &u, sizeof bits);
+    /* integer selections only: GCC keeps a selected floating-point operation conditional
+     * (it might trap), and then does not vectorise for AVX2 and SSE2 */
+    mantissa = bits & 0x000FFFFFFFFFFFFFULL;
+    big = mantissa > 0x6A09E667F3BCDULL; /* the mantissa above sqrt(2)'s */
+    mantissa |= big ? 0x3FE0000000000000ULL : 0x3FF0000000000000ULL;
+    memcpy(&x, &mantissa, sizeof x); /* u / 2^k, in [sqrt(1/2), sqrt(2)) */
+    k = SINS_KERNEL(small_integer)((bits >> 52) + (uint64_t)big) - 1023.0;
+    f = x - 1.0; /* exact */
+    s = f / (2.0 + f);
+    z = s * s;
+    w = z * z;
+    t1 = w * (LG2 + w * (LG4 + w * LG6));
+    t2 = z * (LG1 + w * (LG3 + w * (LG5 + w * LG7)));
+    hfsq = 0.5 * f * f;
+    return k * LN2_HI - ((hfsq - (s * (hfsq + t1 + t2) + k * LN2_LO)) - f);
+}
+
+/* cos and sin of 2 pi u for u in (0, 1]: u = q / 4 + t with q the nearest quarter turn and
+ * |t| <= 1/8, exactly; fdlibm's kernels at x = 2 pi t; then the quarter turns. */
+static inline void SINS_KERNEL(sincos_turns)(double u, double *cosine, double *sine)
+{
+    const double q = (4.0 * u + TWO_52) - TWO_52; /* round(4 u), 0 .. 4 */
+    const double t = u - 0.25 * q;                 /* exact */
+    const double x = TAU * t, z = x * x, w = z * z;
+    const double rs = S2 + z * (S3 + z * S4) + z * w * (S5 + z * S6);
+    const double sin_x = x + z * x * (S1 + z * rs);
+    const double rc = z * (C1 + z * (C2 + z * C3)) + w * w * (C4 + z * (C5 + z * C6));
+    const double hz = 0.5 * z, one_minus_hz = 1.0 - hz;
+    const double cos_x = one_minus_hz + (((1.0 - one_minus_hz) - hz) + z * rc);
+    /* quarter turns 0 .. 4 (4 is 0); | rather than ||, so no branches */
+    const int odd = (q == 1.0) | (q == 3.0);
+    const double c = odd ? sin_x : cos_x, s = odd ? cos_x : sin_x;
+    *cosine = (q == 1.0) | (q == 2.0) ? -c : c;
+    *sine = (q == 2.0) | (q == 3.0) ? -s : s;
+}
+
+static void SINS_KERNEL(box_muller)(unsigned count, const uint64_t *restrict radius_words,
+                                    const uint64_t *restrict angle_words,
+                                    double *restrict first, double *restrict second)
+{
+    /* two output arrays: GCC 12 does not vectorise this loop with interleaved stores */
+    unsigned i;
+    for (i = 0; i < count; ++i) {
+        const double r = sqrt(-2.0 * SINS_KERNEL(log_uniform)(SINS_KERNEL(uniform)(radius_words[i])));
+        double c, s;
+        SINS_KERNEL(sincos_turns)(SINS_KERNEL(uniform)(angle_words[i]), &c, &s);
+        first[i] = r * c;
+        second[i] = r * s;
+    }
+}
+
+#undef LANES
+#undef LANE_WIDTH
