@@ -14,6 +14,7 @@ typedef double SINS_KERNEL(Lanes);
 #endif
 #define LANES SINS_KERNEL(Lanes)
 #define LANE_WIDTH (SINS_LANE_BYTES / 8)
+#define ZERO ((LANES){0.0}) /* every lane zero (not memset: GCC makes that a slow rep stos) */
 
 static void SINS_KERNEL(sample)(int count, const double *restrict columns,
                                 const int *restrict source, const double *restrict v,
@@ -23,7 +24,11 @@ static void SINS_KERNEL(sample)(int count, const double *restrict columns,
     enum { GROUPS = SINS_PADDED / LANE_WIDTH, SETS = SINS_SAMPLE_SETS };
     LANES acc[SETS][GROUPS];
     int k = 0, set, g;
-    memset(acc, 0, sizeof acc);
+    for (set = 0; set < SETS; ++set) {
+        for (g = 0; g < GROUPS; ++g) {
+            acc[set][g] = ZERO;
+        }
+    }
     for (; k + SETS <= count; k += SETS) {
         for (set = 0; set < SETS; ++set) {
             const double x = v[source[k + set]];
@@ -56,7 +61,9 @@ static void SINS_KERNEL(sparse_rows)(int n, const double *restrict a, const int 
     int i, e, g;
     for (i = 0; i < n; ++i) {
         LANES row[GROUPS];
-        memset(row, 0, sizeof row);
+        for (g = 0; g < GROUPS; ++g) {
+            row[g] = ZERO;
+        }
         for (e = start[i]; e < start[i + 1]; ++e) {
             const double x = a[i * n + col[e]];
             const LANES *source = (const LANES *)(b_padded + col[e] * SINS_PADDED);
@@ -81,17 +88,33 @@ static void SINS_KERNEL(block_sigmas)(int n, int m, const int *restrict start,
     for (r = 0; r < m; ++r) {
         const double *a = a_rows + r * SINS_MAX_STATES * SINS_BLOCK;
         for (j0 = 0; j0 < SINS_BLOCK; j0 += CHUNK) {
-            LANES v[8];
+            /* two sums, for states with and without off-diagonal entries: the latter (the
+             * uncorrelated sensor states) need no inner sum and would otherwise wait on
+             * each other's additions */
+            LANES v[8], diagonal[8];
             double variance[CHUNK];
             memcpy(v, q_diag + r * SINS_BLOCK + j0, sizeof v);
+            for (g = 0; g < 8; ++g) {
+                diagonal[g] = ZERO;
+            }
             for (c = 0; c < n; ++c) {
                 const LANES *a_c = (const LANES *)(a + c * SINS_BLOCK + j0);
                 LANES t[8];
-                if (start[c] == start[c + 1]) {
+                e = start[c];
+                if (e == start[c + 1]) {
                     continue;
                 }
-                memset(t, 0, sizeof t);
-                for (e = start[c]; e < start[c + 1]; ++e) {
+                if (e + 1 == start[c + 1] && col[e] == c) {
+                    const double w = weight[e];
+                    for (g = 0; g < 8; ++g) {
+                        diagonal[g] += w * (a_c[g] * a_c[g]);
+                    }
+                    continue;
+                }
+                for (g = 0; g < 8; ++g) {
+                    t[g] = ZERO;
+                }
+                for (; e < start[c + 1]; ++e) {
                     const double w = weight[e];
                     const LANES *a_e = (const LANES *)(a + col[e] * SINS_BLOCK + j0);
                     for (g = 0; g < 8; ++g) {
@@ -101,6 +124,9 @@ static void SINS_KERNEL(block_sigmas)(int n, int m, const int *restrict start,
                 for (g = 0; g < 8; ++g) {
                     v[g] += a_c[g] * t[g];
                 }
+            }
+            for (g = 0; g < 8; ++g) {
+                v[g] += diagonal[g];
             }
             memcpy(variance, v, sizeof variance);
             for (l = 0; l < CHUNK; ++l) {
@@ -194,3 +220,4 @@ static void SINS_KERNEL(box_muller)(unsigned count, const uint64_t *restrict rad
 
 #undef LANES
 #undef LANE_WIDTH
+#undef ZERO
