@@ -72,22 +72,29 @@ static void sandwich(int n, const double *a, const double *m, const double *q, d
 static void block_sigmas(int n, int m, const double *p0, const SinsBlockOperators *ops,
                          double *sigma_stack)
 {
+    const int groups = ops->groups;
     int col[MAXN * MAXN], start[MAXN + 1], count = 0, c, c2;
-    double weight[MAXN * MAXN];
-    for (c = 0; c < n; ++c) { /* branch-free, as pattern_of */
-        start[c] = count;
-        weight[count] = p0[c * n + c];
-        col[count] = c;
-        count += p0[c * n + c] != 0.0;
-        for (c2 = c + 1; c2 < n; ++c2) {
-            weight[count] = 2.0 * p0[c * n + c2];
-            col[count] = c2;
-            count += p0[c * n + c2] != 0.0;
+    double weight[MAXN * MAXN], merged[MAXN * MAXN];
+    memset(merged, 0, (size_t)(groups * groups) * sizeof *merged);
+    for (c = 0; c < n; ++c) { /* P0 summed over the states of each coordinate */
+        for (c2 = 0; c2 < n; ++c2) {
+            merged[ops->group[c] * groups + ops->group[c2]] += p0[c * n + c2];
         }
     }
-    start[n] = count;
-    sins_kernel_block_sigmas(n, m, start, col, weight, ops->a_rows, ops->q_diag, sigma_stack,
-                             SINS_N_ERROR);
+    for (c = 0; c < groups; ++c) { /* branch-free, as pattern_of */
+        start[c] = count;
+        weight[count] = merged[c * groups + c];
+        col[count] = c;
+        count += merged[c * groups + c] != 0.0;
+        for (c2 = c + 1; c2 < groups; ++c2) {
+            weight[count] = 2.0 * merged[c * groups + c2];
+            col[count] = c2;
+            count += merged[c * groups + c2] != 0.0;
+        }
+    }
+    start[groups] = count;
+    sins_kernel_block_sigmas(groups, m, start, col, weight, ops->a_rows, ops->q_diag,
+                             sigma_stack, SINS_N_ERROR);
 }
 
 /* A_j, Q_j for j = 1 .. last into a, q: A_1 = Phi, Q_1 = Qd, A_j+1 = Phi A_j,
@@ -126,14 +133,69 @@ typedef struct {
 static void record_rows(int j, const double *a, const double *q, void *context)
 {
     const Recorder *rec = context;
+    const SinsBlockOperators *ops = rec->ops;
     const int n = rec->c->n;
-    int r, k;
+    int r, g;
     for (r = 0; r < rec->c->m; ++r) {
         const int row = rec->c->rows[r];
-        for (k = 0; k < n; ++k) {
-            rec->ops->a_rows[(r * MAXN + k) * SINS_BLOCK + (j - 1)] = a[row * n + k];
+        for (g = 0; g < ops->groups; ++g) {
+            rec->ops->a_rows[(r * MAXN + g) * SINS_BLOCK + (j - 1)] = a[row * n + ops->member[g]];
         }
         rec->ops->q_diag[r * SINS_BLOCK + (j - 1)] = q[row * n + row];
+    }
+}
+
+/* Whether state s can join the coordinate of state t (t < s, t its first state): neither
+ * is a row, Phi's columns s and t are equal outside the coordinate, the diagonal entries
+ * are equal, and s is uncoupled from every state of the coordinate. */
+static int joins(const SinsCovariance *c, const SinsBlockOperators *ops, int s, int t)
+{
+    const int n = c->n;
+    const double *phi = ops->phi;
+    int i;
+    for (i = 0; i < c->m; ++i) {
+        if (c->rows[i] == s || c->rows[i] == t) {
+            return 0;
+        }
+    }
+    if (phi[s * n + s] != phi[t * n + t]) {
+        return 0;
+    }
+    for (i = 0; i < n; ++i) {
+        if (i == s) {
+            continue;
+        }
+        if (ops->group[i] == ops->group[t]) { /* a state of the coordinate (t included) */
+            if (phi[i * n + s] != 0.0 || phi[s * n + i] != 0.0) {
+                return 0;
+            }
+        } else if (phi[i * n + s] != phi[i * n + t]) {
+            return 0;
+        }
+    }
+    return 1;
+}
+
+/* The coordinates of ops->phi (see sins_covariance.h): each state joins the first earlier
+ * coordinate it can, else starts one. */
+static void merge_states(const SinsCovariance *c, SinsBlockOperators *ops)
+{
+    int s, g;
+    ops->groups = 0;
+    for (s = 0; s < c->n; ++s) {
+        ops->group[s] = -1;
+    }
+    for (s = 0; s < c->n; ++s) {
+        for (g = 0; g < ops->groups; ++g) {
+            if (joins(c, ops, s, ops->member[g])) {
+                ops->group[s] = g;
+                break;
+            }
+        }
+        if (ops->group[s] < 0) {
+            ops->member[ops->groups] = s;
+            ops->group[s] = ops->groups++;
+        }
     }
 }
 
@@ -155,6 +217,7 @@ static int operators(SinsCovariance *c, const SinsDiscretisation *d)
     ops->step = d->step;
     memcpy(ops->phi, d->phi, bytes);
     memcpy(ops->qd, d->qd, bytes);
+    merge_states(c, ops);
     rec.c = c;
     rec.ops = ops;
     powers(c->n, d->phi, d->qd, SINS_BLOCK, ops->a_end, ops->q_end, c->work[0], record_rows,

@@ -6,8 +6,13 @@
  * the variances of the navigation errors, so a block of SINS_BLOCK steps needs, per row r
  * and step j, the quadratic form a P0 a^T of the row a = A_j[r]: computed for the whole
  * block at once, the steps of the block in the vector lanes, over the nonzeros of P0 only
- * (sensor states are mutually uncorrelated, so most of P0 is zero). The full P is formed
- * at the block's end and when asked for.
+ * (sensor states are mutually uncorrelated, so most of P0 is zero). States that the rows
+ * cannot tell apart share one coordinate: two states whose columns of Phi are equal outside
+ * their own rows, with equal diagonal entries and no coupling between them (a turn-on bias
+ * and the random walk of the same sensor axis), have equal entries in every A_j[r], so
+ * a P0 a^T is the same form over the merged states with P0 summed over each group (exact
+ * algebra; it saves a quarter of the work of the 27-state model). The full P is formed at
+ * the block's end and when asked for.
  *
  * A block starts when a step size is used twice in a row; any other step size takes one
  * ordinary step. The block depends only on its origin P0, h and the offset in it, so those
@@ -27,7 +32,10 @@ typedef struct {
     double step;                                                 /* h [s]; 0 = empty slot */
     double phi[SINS_MAX_STATES * SINS_MAX_STATES];
     double qd[SINS_MAX_STATES * SINS_MAX_STATES];
-    double a_rows[SINS_N_ERROR * SINS_MAX_STATES * SINS_BLOCK] SINS_ALIGNED; /* [r][c][j-1] */
+    int groups;                  /* merged coordinates */
+    int group[SINS_MAX_STATES];  /* the coordinate of each state */
+    int member[SINS_MAX_STATES]; /* a state of each coordinate (its first) */
+    double a_rows[SINS_N_ERROR * SINS_MAX_STATES * SINS_BLOCK] SINS_ALIGNED; /* [r][g][j-1] */
     double q_diag[SINS_N_ERROR * SINS_BLOCK];                   /* [r][j - 1] */
     double a_end[SINS_MAX_STATES * SINS_MAX_STATES];            /* Phi^SINS_BLOCK */
     double q_end[SINS_MAX_STATES * SINS_MAX_STATES];            /* Q_SINS_BLOCK */

@@ -5,9 +5,12 @@
 #include <string.h>
 
 #include "sins_model.h"
+#include "sins_philox.h"
 
 typedef char padded_rows_hold_the_states[SINS_PADDED >= SINS_MAX_STATES ? 1 : -1];
 
+static const uint64_t PHILOX_M0 = 0xD2E7470EE14C6C93ULL, PHILOX_M1 = 0xCA5A826395121157ULL;
+static const uint64_t PHILOX_W0 = 0x9E3779B97F4A7C15ULL, PHILOX_W1 = 0xBB67AE8584CAA73BULL;
 static const double TWO_52 = 4503599627370496.0;
 static const double TWO_M53 = 1.0 / 9007199254740992.0;
 static const double TAU = 6.283185307179586; /* float64 2 pi, as Python's math.tau */
@@ -136,10 +139,18 @@ void sins_kernel_block_sigmas(int n, int m, const int *start, const int *col,
     DISPATCH(block_sigmas, (n, m, start, col, weight, a_rows, q_diag, out, sigma_stride))
 }
 
-void sins_kernel_box_muller(unsigned count, const uint64_t *radius_words,
-                            const uint64_t *angle_words, double *first, double *second)
+void sins_kernel_normals(uint64_t seed, uint64_t first_block, unsigned blocks, double *first,
+                         double *second)
 {
-    DISPATCH(box_muller, (count, radius_words, angle_words, first, second))
+    DISPATCH(normals, (seed, first_block, blocks, first, second))
+}
+
+void sins_philox4x64_10(const uint64_t ctr[4], const uint64_t key[2], uint64_t out[4])
+{
+    uint64_t c[1][4];
+    memcpy(c[0], ctr, sizeof c[0]);
+    baseline_philox(c, 1, key[0], key[1]);
+    memcpy(out, c[0], sizeof c[0]);
 }
 
 double sins_kernel_log_u53(uint64_t m)

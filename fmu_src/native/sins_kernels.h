@@ -36,13 +36,17 @@ void sins_kernel_block_sigmas(int n, int m, const int *start, const int *col,
                               const double *weight, const double *a_rows, const double *q_diag,
                               double *out, int sigma_stride);
 
-/* Box-Muller (sins_philox.h) of count pairs of raw words: first[i], second[i] are the two
- * normals of (radius_words[i], angle_words[i]). log, cos and sin are our own (the fdlibm
- * kernels, whose polynomials are accurate to < 1 ulp on the reduced ranges), because
- * libm's scalar calls cost more than the rest of a model step; the reductions are exact
- * (log from the bits of u, the angle in turns before it is multiplied by 2 pi). */
-void sins_kernel_box_muller(unsigned count, const uint64_t *radius_words,
-                            const uint64_t *angle_words, double *first, double *second);
+#define SINS_NORMAL_BLOCKS 16 /* Philox blocks per sins_kernel_normals call, at most */
+
+/* The normals of Philox blocks first_block .. first_block + blocks - 1 of the stream of
+ * seed (blocks even, <= SINS_NORMAL_BLOCKS): block b's words (w0, w1, w2, w3) are the pairs
+ * (w0, w1) and (w2, w3), and pair k's two normals go to first[k], second[k] (Box-Muller
+ * and the stream as in sins_philox.h). log, cos and sin are our own (the fdlibm kernels,
+ * whose polynomials are accurate to < 1 ulp on the reduced ranges), because libm's scalar
+ * calls cost more than the rest of a model step; the reductions are exact (log from the
+ * bits of u, the angle in turns before it is multiplied by 2 pi). */
+void sins_kernel_normals(uint64_t seed, uint64_t first_block, unsigned blocks, double *first,
+                         double *second);
 
 /* The baseline kernels' log u and cos, sin of 2 pi u, for u = m 2^-53, 1 <= m <= 2^53
  * (for tests against libm). */

@@ -203,6 +203,47 @@ static inline void SINS_KERNEL(sincos_turns)(double u, double *cosine, double *s
     *sine = (q == 2.0) | (q == 3.0) ? -s : s;
 }
 
+/* -- Philox4x64-10 -------------------------------------------------------------------------- */
+
+/* High and low words of the 128-bit product a * b: one instruction where the compiler has
+ * a 128-bit integer, else from 32-bit halves (portable C99; philox.py's _mulhilo). */
+static inline void SINS_KERNEL(mulhilo)(uint64_t a, uint64_t b, uint64_t *hi, uint64_t *lo)
+{
+#ifdef __SIZEOF_INT128__
+    __extension__ typedef unsigned __int128 u128;
+    const u128 product = (u128)a * b;
+    *hi = (uint64_t)(product >> 64);
+    *lo = (uint64_t)product;
+#else
+    const uint64_t mask = 0xFFFFFFFFULL;
+    const uint64_t a_lo = a & mask, a_hi = a >> 32, b_lo = b & mask, b_hi = b >> 32;
+    const uint64_t t = a_hi * b_lo + ((a_lo * b_lo) >> 32);
+    const uint64_t w1 = a_lo * b_hi + (t & mask);
+    *lo = a * b;
+    *hi = a_hi * b_hi + (t >> 32) + (w1 >> 32);
+#endif
+}
+
+/* The ten rounds on count (1 or 2) counters c[k] in place, key (k0, k1), round by round:
+ * one block's rounds wait on each other's multiplications, two keep the multiplier busy. */
+static inline void SINS_KERNEL(philox)(uint64_t c[][4], int count, uint64_t k0, uint64_t k1)
+{
+    int round, k;
+    for (round = 0; round < 10; ++round) {
+        for (k = 0; k < count; ++k) {
+            uint64_t hi0, lo0, hi1, lo1;
+            SINS_KERNEL(mulhilo)(PHILOX_M0, c[k][0], &hi0, &lo0);
+            SINS_KERNEL(mulhilo)(PHILOX_M1, c[k][2], &hi1, &lo1);
+            c[k][0] = hi1 ^ c[k][1] ^ k0;
+            c[k][1] = lo1;
+            c[k][2] = hi0 ^ c[k][3] ^ k1;
+            c[k][3] = lo0;
+        }
+        k0 += PHILOX_W0;
+        k1 += PHILOX_W1;
+    }
+}
+
 static void SINS_KERNEL(box_muller)(unsigned count, const uint64_t *restrict radius_words,
                                     const uint64_t *restrict angle_words,
                                     double *restrict first, double *restrict second)
@@ -216,6 +257,27 @@ static void SINS_KERNEL(box_muller)(unsigned count, const uint64_t *restrict rad
         first[i] = r * c;
         second[i] = r * s;
     }
+}
+
+static void SINS_KERNEL(normals)(uint64_t seed, uint64_t first_block, unsigned blocks,
+                                 double *restrict first, double *restrict second)
+{
+    uint64_t radius[2 * SINS_NORMAL_BLOCKS], angle[2 * SINS_NORMAL_BLOCKS];
+    unsigned b;
+    for (b = 0; b < blocks; b += 2) { /* block b: pairs (w0, w1), (w2, w3) */
+        uint64_t c[2][4] = {{0}};
+        int k;
+        c[0][0] = first_block + b + 1; /* numpy's counter runs one ahead */
+        c[1][0] = first_block + b + 2;
+        SINS_KERNEL(philox)(c, 2, seed, 0);
+        for (k = 0; k < 2; ++k) {
+            radius[2 * (b + k)] = c[k][0];
+            angle[2 * (b + k)] = c[k][1];
+            radius[2 * (b + k) + 1] = c[k][2];
+            angle[2 * (b + k) + 1] = c[k][3];
+        }
+    }
+    SINS_KERNEL(box_muller)(2 * blocks, radius, angle, first, second);
 }
 
 #undef LANES

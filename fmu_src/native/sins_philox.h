@@ -12,7 +12,8 @@
 
 #include <stdint.h>
 
-/* One Philox4x64-10 block: out = philox(ctr, key). */
+/* One Philox4x64-10 block: out = philox(ctr, key) (Salmon et al. SC11, Random123
+ * philox4x64_R(10); in sins_kernels.c, whose stream kernel makes the same blocks). */
 void sins_philox4x64_10(const uint64_t ctr[4], const uint64_t key[2], uint64_t out[4]);
 
 #define SINS_NORMAL_BUFFER 64 /* normals made at a time (16 Philox blocks) */
