@@ -31,3 +31,15 @@ void sins_stepper_outputs(const SinsStepper *s, double out[SINS_N_OUTPUTS])
     (void)s;
     memset(out, 0, SINS_N_OUTPUTS * sizeof *out);
 }
+
+const double *sins_stepper_states(const SinsStepper *s) { return s->work[0]; }
+
+void sins_stepper_set_states(SinsStepper *s, const double *z) { (void)s, (void)z; }
+
+void sins_stepper_covariance(SinsStepper *s, double *out) { (void)s, (void)out; }
+
+const SinsDiscretisation *sins_stepper_discretisation(SinsStepper *s, double h)
+{
+    (void)h;
+    return &s->cache[0];
+}

@@ -7,15 +7,9 @@
 
 #define MAXN SINS_MAX_STATES
 
-/* Nonzeros of the n x n matrix a by rows: columns col[start[i] .. start[i+1]-1] of row i. */
-typedef struct {
-    int start[MAXN + 1];
-    int col[MAXN * MAXN];
-} Pattern;
-
 /* Branch-free: whether an entry is zero is unpredictable, and mispredictions cost more
  * than the stores. */
-static void pattern_of(int n, const double *a, Pattern *p)
+static void pattern_of(int n, const double *a, SinsPattern *p)
 {
     int i, j, count = 0;
     for (i = 0; i < n; ++i) {
@@ -29,7 +23,7 @@ static void pattern_of(int n, const double *a, Pattern *p)
 }
 
 /* out = a b for n x n matrices, over the nonzeros of a; out must not alias b. */
-static void sparse_multiply(int n, const double *a, const Pattern *pa, const double *b,
+static void sparse_multiply(int n, const double *a, const SinsPattern *pa, const double *b,
                             double *out)
 {
     double padded[MAXN * SINS_PADDED] = {0.0};
@@ -40,23 +34,20 @@ static void sparse_multiply(int n, const double *a, const Pattern *pa, const dou
     sins_kernel_sparse_rows(n, a, pa->start, pa->col, padded, out);
 }
 
-/* out = a m a^T + q for symmetric m and q, exactly symmetric, as a (a m)^T + q; out must
- * not alias m or work (2 n x n scratch). */
-static void sandwich(int n, const double *a, const double *m, const double *q, double *out,
-                     double *work)
+/* out = a m a^T + q for symmetric m and q, exactly symmetric, as a (a m)^T + q, with pa the
+ * nonzeros of a; out must not alias m or work (2 n x n scratch). */
+static void sandwich(int n, const double *a, const SinsPattern *pa, const double *m,
+                     const double *q, double *out, double *work)
 {
-    static const Pattern empty;
-    Pattern pa = empty;
     double *am = work, *transposed = work + MAXN * MAXN;
     int i, j;
-    pattern_of(n, a, &pa);
-    sparse_multiply(n, a, &pa, m, am);
+    sparse_multiply(n, a, pa, m, am);
     for (i = 0; i < n; ++i) {
         for (j = 0; j < n; ++j) {
             transposed[j * n + i] = am[i * n + j];
         }
     }
-    sparse_multiply(n, a, &pa, transposed, out);
+    sparse_multiply(n, a, pa, transposed, out);
     for (i = 0; i < n; ++i) {
         for (j = 0; j < i; ++j) {
             out[i * n + j] += q[i * n + j];
@@ -67,34 +58,33 @@ static void sandwich(int n, const double *a, const double *m, const double *q, d
 }
 
 /* The 1-sigma of the block's steps from its origin p0 into sigma_stack[j][r]: the quadratic
- * forms a p0 a^T of the rows a = A_j[r], over the upper nonzeros (c, c2) of p0 with weight
- * p0 on the diagonal and 2 p0 off it. */
+ * forms a p0 a^T of the rows a = A_j[r] in the merged coordinates, with weights p0 on the
+ * diagonal and 2 p0 above it. */
 static void block_sigmas(int n, int m, const double *p0, const SinsBlockOperators *ops,
                          double *sigma_stack)
 {
     const int groups = ops->groups;
-    int col[MAXN * MAXN], start[MAXN + 1], count = 0, c, c2;
-    double weight[MAXN * MAXN], merged[MAXN * MAXN];
+    int dense[MAXN], diagonal[MAXN], dense_count = 0, diagonal_count = 0, c, c2;
+    double merged[MAXN * MAXN];
     memset(merged, 0, (size_t)(groups * groups) * sizeof *merged);
     for (c = 0; c < n; ++c) { /* P0 summed over the states of each coordinate */
-        for (c2 = 0; c2 < n; ++c2) {
-            merged[ops->group[c] * groups + ops->group[c2]] += p0[c * n + c2];
+        for (c2 = c; c2 < n; ++c2) {
+            merged[ops->slot[c * n + c2]] += ops->factor[c * n + c2] * p0[c * n + c2];
         }
     }
-    for (c = 0; c < groups; ++c) { /* branch-free, as pattern_of */
-        start[c] = count;
-        weight[count] = merged[c * groups + c];
-        col[count] = c;
-        count += merged[c * groups + c] != 0.0;
+    for (c = 0; c < groups; ++c) { /* merged holds both halves above the diagonal: 2 p0 */
+        int off_diagonal = 0;
         for (c2 = c + 1; c2 < groups; ++c2) {
-            weight[count] = 2.0 * merged[c * groups + c2];
-            col[count] = c2;
-            count += merged[c * groups + c2] != 0.0;
+            off_diagonal |= merged[c * groups + c2] != 0.0;
+        }
+        if (off_diagonal) {
+            dense[dense_count++] = c;
+        } else if (merged[c * groups + c] != 0.0) {
+            diagonal[diagonal_count++] = c;
         }
     }
-    start[groups] = count;
-    sins_kernel_block_sigmas(groups, m, start, col, weight, ops->a_rows, ops->q_diag,
-                             sigma_stack, SINS_N_ERROR);
+    sins_kernel_block_sigmas(groups, m, merged, dense, dense_count, diagonal, diagonal_count,
+                             ops->a_rows, ops->q_diag, sigma_stack, SINS_N_ERROR);
 }
 
 /* A_j, Q_j for j = 1 .. last into a, q: A_1 = Phi, Q_1 = Qd, A_j+1 = Phi A_j,
@@ -104,8 +94,8 @@ static void powers(int n, const double *phi, const double *qd, int last, double 
                    double *work, void (*record)(int, const double *, const double *, void *),
                    void *context)
 {
-    static const Pattern empty;
-    Pattern pphi = empty;
+    static const SinsPattern empty;
+    SinsPattern pphi = empty;
     int j;
     const size_t bytes = (size_t)(n * n) * sizeof *a;
     pattern_of(n, phi, &pphi);
@@ -120,7 +110,7 @@ static void powers(int n, const double *phi, const double *qd, int last, double 
         }
         sparse_multiply(n, phi, &pphi, a, work);
         memcpy(a, work, bytes);
-        sandwich(n, phi, q, qd, work, work + MAXN * MAXN);
+        sandwich(n, phi, &pphi, q, qd, work, work + MAXN * MAXN);
         memcpy(q, work, bytes);
     }
 }
@@ -180,7 +170,7 @@ static int joins(const SinsCovariance *c, const SinsBlockOperators *ops, int s, 
  * coordinate it can, else starts one. */
 static void merge_states(const SinsCovariance *c, SinsBlockOperators *ops)
 {
-    int s, g;
+    int s, s2, g;
     ops->groups = 0;
     for (s = 0; s < c->n; ++s) {
         ops->group[s] = -1;
@@ -195,6 +185,16 @@ static void merge_states(const SinsCovariance *c, SinsBlockOperators *ops)
         if (ops->group[s] < 0) {
             ops->member[ops->groups] = s;
             ops->group[s] = ops->groups++;
+        }
+    }
+    /* P0 (symmetric) into the upper triangle of the merged form: an entry above the
+     * diagonal stands for itself and its mirror, and lands on or above the diagonal */
+    for (s = 0; s < c->n; ++s) {
+        for (s2 = s; s2 < c->n; ++s2) {
+            const int g1 = ops->group[s], g2 = ops->group[s2];
+            const int low = g1 < g2 ? g1 : g2, high = g1 < g2 ? g2 : g1;
+            ops->slot[s * c->n + s2] = low * ops->groups + high;
+            ops->factor[s * c->n + s2] = s == s2 ? 1.0 : 2.0;
         }
     }
 }
@@ -222,6 +222,7 @@ static int operators(SinsCovariance *c, const SinsDiscretisation *d)
     rec.ops = ops;
     powers(c->n, d->phi, d->qd, SINS_BLOCK, ops->a_end, ops->q_end, c->work[0], record_rows,
            &rec);
+    pattern_of(c->n, ops->a_end, &ops->a_end_pattern);
     return slot;
 }
 
@@ -269,13 +270,15 @@ static void block_matrix(SinsCovariance *c, int slot, int offset, double *out)
 {
     const SinsBlockOperators *ops = &c->ops[slot];
     const int n = c->n;
-    const double *a = ops->a_end, *q = ops->q_end;
     if (offset < SINS_BLOCK) {
+        static const SinsPattern empty;
+        SinsPattern pa = empty;
         powers(n, ops->phi, ops->qd, offset, c->work[3], c->work[4], c->work[0], NULL, NULL);
-        a = c->work[3];
-        q = c->work[4];
+        pattern_of(n, c->work[3], &pa);
+        sandwich(n, c->work[3], &pa, c->base, c->work[4], out, c->work[0]);
+    } else {
+        sandwich(n, ops->a_end, &ops->a_end_pattern, c->base, ops->q_end, out, c->work[0]);
     }
-    sandwich(n, a, c->base, q, out, c->work[0]);
 }
 
 static void start_block(SinsCovariance *c, int slot)
@@ -308,9 +311,12 @@ void sins_covariance_step(SinsCovariance *c, const SinsDiscretisation *d)
         start_block(c, operators(c, d));
         c->offset = 1;
     } else {
+        static const SinsPattern empty;
+        SinsPattern pphi = empty;
         double *current = c->work[5];
         sins_covariance_matrix(c, current);
-        sandwich(c->n, d->phi, current, d->qd, c->base, c->work[0]);
+        pattern_of(c->n, d->phi, &pphi);
+        sandwich(c->n, d->phi, &pphi, current, d->qd, c->base, c->work[0]);
         c->block_step = 0.0;
         c->block_slot = -1;
         c->offset = 0;

@@ -26,6 +26,12 @@
 
 #define SINS_BLOCK_CACHE 2  /* step sizes whose block operators are kept */
 
+/* Nonzeros of an n x n matrix by rows: columns col[start[i] .. start[i+1]-1] of row i. */
+typedef struct {
+    int start[SINS_MAX_STATES + 1];
+    int col[SINS_MAX_STATES * SINS_MAX_STATES];
+} SinsPattern;
+
 /* A_j rows and Q_j diagonals for j = 1 .. SINS_BLOCK, and A, Q of the whole block, for
  * one step size (with its Phi and Qd, from which any A_j, Q_j is recomputed). */
 typedef struct {
@@ -35,10 +41,14 @@ typedef struct {
     int groups;                  /* merged coordinates */
     int group[SINS_MAX_STATES];  /* the coordinate of each state */
     int member[SINS_MAX_STATES]; /* a state of each coordinate (its first) */
+    /* entry e = c n + c2 (c <= c2) of P0 adds factor[e] P0[e] to merged entry slot[e] */
+    int slot[SINS_MAX_STATES * SINS_MAX_STATES];
+    double factor[SINS_MAX_STATES * SINS_MAX_STATES];
     double a_rows[SINS_N_ERROR * SINS_MAX_STATES * SINS_BLOCK] SINS_ALIGNED; /* [r][g][j-1] */
     double q_diag[SINS_N_ERROR * SINS_BLOCK];                   /* [r][j - 1] */
     double a_end[SINS_MAX_STATES * SINS_MAX_STATES];            /* Phi^SINS_BLOCK */
     double q_end[SINS_MAX_STATES * SINS_MAX_STATES];            /* Q_SINS_BLOCK */
+    SinsPattern a_end_pattern;
 } SinsBlockOperators;
 
 typedef struct {

@@ -37,10 +37,16 @@ static const double C1 = 4.16666666666666019037e-02, C2 = -1.3888888888874109574
 #define SINS_KERNEL(name) v4_##name
 #define SINS_LANE_BYTES 64
 #define SINS_SAMPLE_SETS 2
+#define SINS_SIGMA_ROWS 3   /* 3 x 8 accumulators + 4 of the 32 registers */
+#define SINS_SIGMA_GROUPS 8
+#define SINS_IN_REGISTER(x) __asm__("" : "+v"(x))
 #include "sins_kernels_body.h"
 #undef SINS_KERNEL
 #undef SINS_LANE_BYTES
 #undef SINS_SAMPLE_SETS
+#undef SINS_SIGMA_ROWS
+#undef SINS_SIGMA_GROUPS
+#undef SINS_IN_REGISTER
 #pragma GCC pop_options
 
 #pragma GCC push_options
@@ -48,10 +54,16 @@ static const double C1 = 4.16666666666666019037e-02, C2 = -1.3888888888874109574
 #define SINS_KERNEL(name) v3_##name
 #define SINS_LANE_BYTES 32
 #define SINS_SAMPLE_SETS 1
+#define SINS_SIGMA_ROWS 2   /* 2 x 4 accumulators + 3 of the 16 registers (3 rows spill) */
+#define SINS_SIGMA_GROUPS 4
+#define SINS_IN_REGISTER(x) __asm__("" : "+x"(x))
 #include "sins_kernels_body.h"
 #undef SINS_KERNEL
 #undef SINS_LANE_BYTES
 #undef SINS_SAMPLE_SETS
+#undef SINS_SIGMA_ROWS
+#undef SINS_SIGMA_GROUPS
+#undef SINS_IN_REGISTER
 #pragma GCC pop_options
 #else
 #define SINS_MULTIVERSION 0
@@ -64,10 +76,20 @@ static const double C1 = 4.16666666666666019037e-02, C2 = -1.3888888888874109574
 #define SINS_LANE_BYTES 8
 #endif
 #define SINS_SAMPLE_SETS 1
+#define SINS_SIGMA_ROWS 2
+#define SINS_SIGMA_GROUPS 4
+#if defined(__GNUC__) && defined(__x86_64__)
+#define SINS_IN_REGISTER(x) __asm__("" : "+x"(x))
+#else
+#define SINS_IN_REGISTER(x) ((void)0)
+#endif
 #include "sins_kernels_body.h"
 #undef SINS_KERNEL
 #undef SINS_LANE_BYTES
 #undef SINS_SAMPLE_SETS
+#undef SINS_SIGMA_ROWS
+#undef SINS_SIGMA_GROUPS
+#undef SINS_IN_REGISTER
 
 static int forced_isa = -1;
 
@@ -132,11 +154,12 @@ void sins_kernel_sparse_rows(int n, const double *a, const int *start, const int
     DISPATCH(sparse_rows, (n, a, start, col, b_padded, out))
 }
 
-void sins_kernel_block_sigmas(int n, int m, const int *start, const int *col,
-                              const double *weight, const double *a_rows, const double *q_diag,
-                              double *out, int sigma_stride)
+void sins_kernel_block_sigmas(int n, int m, const double *w, const int *dense, int dense_count,
+                              const int *diagonal, int diagonal_count, const double *a_rows,
+                              const double *q_diag, double *out, int sigma_stride)
 {
-    DISPATCH(block_sigmas, (n, m, start, col, weight, a_rows, q_diag, out, sigma_stride))
+    DISPATCH(block_sigmas, (n, m, w, dense, dense_count, diagonal, diagonal_count, a_rows,
+                            q_diag, out, sigma_stride))
 }
 
 void sins_kernel_normals(uint64_t seed, uint64_t first_block, unsigned blocks, double *first,

@@ -28,13 +28,16 @@ void sins_kernel_sample(int count, const double *columns, const int *source, con
 void sins_kernel_sparse_rows(int n, const double *a, const int *start, const int *col,
                              const double *b_padded, double *out);
 
-/* For each of m rows r and step j < SINS_BLOCK of a block: variance[r][j] =
- * q_diag[r][j] + sum over c of a_c sum over e in start[c] .. start[c+1]-1 of
- * weight[e] a_col[e], with a = a_rows + r SINS_MAX_STATES SINS_BLOCK, a_c its row c (the
- * SINS_BLOCK steps of entry c), and out[j][r] (stride sigma_stride) = sqrt(|variance|). */
-void sins_kernel_block_sigmas(int n, int m, const int *start, const int *col,
-                              const double *weight, const double *a_rows, const double *q_diag,
-                              double *out, int sigma_stride);
+/* For each of m rows r and step j < SINS_BLOCK of a block, the quadratic form
+ * variance[r][j] = q_diag[r][j] + sum over c <= k of w[c][k] a_c a_k, with
+ * a = a_rows + r SINS_MAX_STATES SINS_BLOCK and a_c its row c (the SINS_BLOCK steps of
+ * entry c), for the n x n upper triangle w (row-major, stride n; zeros below the diagonal):
+ * over the full rows dense[0 .. dense_count-1] (ascending) and the diagonal-only rows
+ * diagonal[0 .. diagonal_count-1], which together cover every row with a nonzero.
+ * Writes out[j sigma_stride + r] = sqrt(|variance|). */
+void sins_kernel_block_sigmas(int n, int m, const double *w, const int *dense, int dense_count,
+                              const int *diagonal, int diagonal_count, const double *a_rows,
+                              const double *q_diag, double *out, int sigma_stride);
 
 #define SINS_NORMAL_BLOCKS 16 /* Philox blocks per sins_kernel_normals call, at most */
 

@@ -1,7 +1,10 @@
 /* One instruction set's kernels (see sins_kernels.h). Included by sins_kernels.c once per
  * set, with SINS_KERNEL(name) naming its functions, SINS_LANE_BYTES its vector width in
- * bytes (8: plain doubles) and SINS_SAMPLE_SETS the number of accumulator sets of the
- * sample kernel; no include guard, on purpose.
+ * bytes (8: plain doubles), SINS_SAMPLE_SETS the number of accumulator sets of the sample
+ * kernel, SINS_SIGMA_ROWS x SINS_SIGMA_GROUPS the accumulators of the block kernel (sized
+ * to the set's registers), and SINS_IN_REGISTER(x) a barrier that keeps a loaded vector
+ * in a register (GCC would otherwise load it again for each use, and the loads, not the
+ * multiply-adds, would bound the kernel); no include guard, on purpose.
  *
  * Accumulators are GCC/Clang vector values, which stay in registers; a double array is read
  * as vectors through a cast (vector types alias their element type; aligned(8) makes the
@@ -75,58 +78,67 @@ static void SINS_KERNEL(sparse_rows)(int n, const double *restrict a, const int 
     }
 }
 
-static void SINS_KERNEL(block_sigmas)(int n, int m, const int *restrict start,
-                                      const int *restrict col, const double *restrict weight,
+static void SINS_KERNEL(block_sigmas)(int n, int m, const double *restrict w,
+                                      const int *restrict dense, int dense_count,
+                                      const int *restrict diagonal, int diagonal_count,
                                       const double *restrict a_rows,
                                       const double *restrict q_diag, double *restrict out,
                                       int sigma_stride)
 {
-    /* a chunk of steps in 8 vectors: 8 independent sums in flight, and few enough registers
-     * for every instruction set */
-    enum { CHUNK = 8 * LANE_WIDTH };
-    int r, j0, c, e, g, l;
+    /* SINS_SIGMA_ROWS dense rows at a time share each loaded a_k; a chunk of steps is
+     * SINS_SIGMA_GROUPS vectors */
+    enum { R = SINS_SIGMA_ROWS, G = SINS_SIGMA_GROUPS, CHUNK = G * LANE_WIDTH };
+    int r, j0, i, k, g, q, l;
     for (r = 0; r < m; ++r) {
         const double *a = a_rows + r * SINS_MAX_STATES * SINS_BLOCK;
         for (j0 = 0; j0 < SINS_BLOCK; j0 += CHUNK) {
-            /* two sums, for states with and without off-diagonal entries: the latter (the
-             * uncorrelated sensor states) need no inner sum and would otherwise wait on
-             * each other's additions */
-            LANES v[8], diagonal[8];
+            LANES v[G], diagonal_sum[G];
             double variance[CHUNK];
             memcpy(v, q_diag + r * SINS_BLOCK + j0, sizeof v);
-            for (g = 0; g < 8; ++g) {
-                diagonal[g] = ZERO;
+            for (g = 0; g < G; ++g) {
+                diagonal_sum[g] = ZERO;
             }
-            for (c = 0; c < n; ++c) {
+            for (i = 0; i < dense_count; i += R) {
+                const int rows = dense_count - i < R ? dense_count - i : R;
+                int c[R];
+                LANES t[R][G];
+                for (q = 0; q < R; ++q) {
+                    c[q] = dense[i + (q < rows ? q : 0)]; /* a missing row repeats the first, */
+                    for (g = 0; g < G; ++g) {             /* with weight 0 */
+                        t[q][g] = ZERO;
+                    }
+                }
+                for (k = c[0]; k < n; ++k) { /* w is zero below the diagonal */
+                    const LANES *a_k = (const LANES *)(a + k * SINS_BLOCK + j0);
+                    double weight[R];
+                    for (q = 0; q < R; ++q) {
+                        weight[q] = q < rows ? w[c[q] * n + k] : 0.0;
+                    }
+                    for (g = 0; g < G; ++g) {
+                        LANES x = a_k[g];
+                        SINS_IN_REGISTER(x);
+                        for (q = 0; q < R; ++q) {
+                            t[q][g] += weight[q] * x;
+                        }
+                    }
+                }
+                for (q = 0; q < rows; ++q) {
+                    const LANES *a_c = (const LANES *)(a + c[q] * SINS_BLOCK + j0);
+                    for (g = 0; g < G; ++g) {
+                        v[g] += a_c[g] * t[q][g];
+                    }
+                }
+            }
+            for (i = 0; i < diagonal_count; ++i) {
+                const int c = diagonal[i];
+                const double weight = w[c * n + c];
                 const LANES *a_c = (const LANES *)(a + c * SINS_BLOCK + j0);
-                LANES t[8];
-                e = start[c];
-                if (e == start[c + 1]) {
-                    continue;
-                }
-                if (e + 1 == start[c + 1] && col[e] == c) {
-                    const double w = weight[e];
-                    for (g = 0; g < 8; ++g) {
-                        diagonal[g] += w * (a_c[g] * a_c[g]);
-                    }
-                    continue;
-                }
-                for (g = 0; g < 8; ++g) {
-                    t[g] = ZERO;
-                }
-                for (; e < start[c + 1]; ++e) {
-                    const double w = weight[e];
-                    const LANES *a_e = (const LANES *)(a + col[e] * SINS_BLOCK + j0);
-                    for (g = 0; g < 8; ++g) {
-                        t[g] += w * a_e[g];
-                    }
-                }
-                for (g = 0; g < 8; ++g) {
-                    v[g] += a_c[g] * t[g];
+                for (g = 0; g < G; ++g) {
+                    diagonal_sum[g] += weight * (a_c[g] * a_c[g]);
                 }
             }
-            for (g = 0; g < 8; ++g) {
-                v[g] += diagonal[g];
+            for (g = 0; g < G; ++g) {
+                v[g] += diagonal_sum[g];
             }
             memcpy(variance, v, sizeof variance);
             for (l = 0; l < CHUNK; ++l) {
