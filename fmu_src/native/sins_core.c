@@ -141,9 +141,9 @@ int sins_stepper_step(SinsStepper *s, double h)
      * other vector's first SINS_PADDED entries, so its u is written again after */
     if (s->params.noise_enabled) {
         sins_normals_take(&s->normals, v + n + SINS_N_INPUTS, (unsigned)n);
-        sins_kernel_sample(d->sample_columns, d->sample_matrix, d->sample_source, v, next);
+        sins_kernel_sample(&d->sample, 1, v, next);
     } else {
-        sins_kernel_sample(d->sample_mean_columns, d->sample_matrix, d->sample_source, v, next);
+        sins_kernel_sample(&d->sample, 0, v, next);
     }
     for (k = 0; k < SINS_N_INPUTS; ++k) {
         next[n + k] = s->u[k];

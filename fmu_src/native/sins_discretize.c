@@ -69,23 +69,44 @@ static double transition_entry(int n, const SinsDiscretisation *d, int i, int k)
     return d->sqrt_qd[i * n + (k - n - SINS_N_INPUTS)];
 }
 
+/* The class (sins_kernels.h) of the row-group range [first, last]. */
+static int sample_class(int first, int last)
+{
+    static const int first_class[SINS_ROW_GROUPS] = {0, 4, 7, 9};
+    return first_class[first] + (last - first);
+}
+
+/* [Phi Gamma S] into d->sample: the nonzero columns by class, [Phi Gamma] first in each. */
 static void pack_sample_columns(int n, SinsDiscretisation *d)
 {
-    int k, i;
-    d->sample_columns = 0;
+    SinsSampleColumns *m = &d->sample;
+    int first[SINS_SAMPLE_COLUMNS], last[SINS_SAMPLE_COLUMNS];
+    int k, i, q, g, column = 0, offset = 0;
     for (k = 0; k < 2 * n + SINS_N_INPUTS; ++k) {
-        double *column = d->sample_matrix + d->sample_columns * SINS_PADDED;
-        int nonzero = 0;
-        memset(column, 0, SINS_PADDED * sizeof *column);
+        first[k] = -1;
         for (i = 0; i < n; ++i) {
-            column[i] = transition_entry(n, d, i, k);
-            nonzero |= column[i] != 0.0;
+            if (transition_entry(n, d, i, k) != 0.0) {
+                first[k] = first[k] < 0 ? i / SINS_ROW_GROUP : first[k];
+                last[k] = i / SINS_ROW_GROUP;
+            }
         }
-        if (nonzero) {
-            d->sample_source[d->sample_columns++] = k;
-        }
-        if (k == n + SINS_N_INPUTS - 1) {
-            d->sample_mean_columns = d->sample_columns;
+    }
+    for (q = 0; q < SINS_SAMPLE_CLASSES; ++q) {
+        m->start[q] = column;
+        m->data_start[q] = offset;
+        m->count[q] = m->mean_count[q] = 0;
+        for (k = 0; k < 2 * n + SINS_N_INPUTS; ++k) {
+            if (first[k] < 0 || sample_class(first[k], last[k]) != q) {
+                continue;
+            }
+            for (g = first[k]; g <= last[k]; ++g) {
+                for (i = g * SINS_ROW_GROUP; i < (g + 1) * SINS_ROW_GROUP; ++i) {
+                    m->data[offset++] = i < n ? transition_entry(n, d, i, k) : 0.0;
+                }
+            }
+            m->source[column++] = k;
+            ++m->count[q];
+            m->mean_count[q] += k < n + SINS_N_INPUTS;
         }
     }
 }

@@ -15,7 +15,6 @@
 /* Relative Cholesky pivot below which a direction of Qd is treated as noise-free. */
 #define SINS_PIVOT_TOLERANCE 1e-12
 
-#define SINS_SAMPLE_COLUMNS (2 * SINS_MAX_STATES + SINS_N_INPUTS)
 
 typedef struct {
     double step; /* h [s] */
@@ -23,13 +22,7 @@ typedef struct {
     double gamma[SINS_MAX_STATES * SINS_N_INPUTS]; /* stride SINS_N_INPUTS */
     double qd[SINS_MAX_STATES * SINS_MAX_STATES];
     double sqrt_qd[SINS_MAX_STATES * SINS_MAX_STATES]; /* lower triangular */
-    /* The sample step z+ = [Phi Gamma S] [z; u; n] by columns: the nonzero columns of
-     * [Phi Gamma S], each padded with zeros to SINS_PADDED rows (whole vectors), and the
-     * index in [z; u; n] of each. The first sample_mean_columns come from [Phi Gamma]. */
-    int sample_columns;
-    int sample_mean_columns;
-    int sample_source[SINS_SAMPLE_COLUMNS];
-    double sample_matrix[SINS_SAMPLE_COLUMNS * SINS_PADDED] SINS_ALIGNED;
+    SinsSampleColumns sample; /* [Phi Gamma S] for the sample step z+ = [Phi Gamma S] v */
 } SinsDiscretisation;
 
 /* Lower-triangular s (n x n) with s s^T = q for symmetric positive semi-definite q:

@@ -142,10 +142,10 @@ int sins_kernel_force_isa(int isa)
 #define DISPATCH(name, args) baseline_##name args;
 #endif
 
-void sins_kernel_sample(int count, const double *columns, const int *source, const double *v,
+void sins_kernel_sample(const SinsSampleColumns *m, int with_noise, const double *v,
                         double *z_next)
 {
-    DISPATCH(sample, (count, columns, source, v, z_next))
+    DISPATCH(sample, (m, with_noise, v, z_next))
 }
 
 void sins_kernel_sparse_rows(int n, const double *a, const int *start, const int *col,

@@ -14,12 +14,34 @@
 
 #include <stdint.h>
 
+#include "sins_memory.h"
+#include "sins_model.h"
+
 #define SINS_PADDED 32 /* >= SINS_MAX_STATES, a multiple of every vector width */
 #define SINS_BLOCK 64  /* steps per covariance block (sins_covariance.h) */
 
-/* z_next[0 .. SINS_PADDED-1] = sum over k < count of v[source[k]] columns[k], for
- * row-padded columns (column k at columns + k SINS_PADDED). */
-void sins_kernel_sample(int count, const double *columns, const int *source, const double *v,
+#define SINS_ROW_GROUP 8                             /* rows of a column stored together */
+#define SINS_ROW_GROUPS (SINS_PADDED / SINS_ROW_GROUP) /* 4 */
+#define SINS_SAMPLE_CLASSES 10 /* row-group ranges [first, last], 0 <= first <= last < 4 */
+#define SINS_SAMPLE_COLUMNS (2 * SINS_MAX_STATES + SINS_N_INPUTS)
+
+/* The sample step's matrix [Phi Gamma S] by columns, each column stored only over the
+ * row groups from its first to its last nonzero row (most columns of the 27-state model
+ * are zero in one or two of the four groups). Columns are sorted by that range (class q:
+ * the ranges in the order (0,0) (0,1) (0,2) (0,3) (1,1) (1,2) (1,3) (2,2) (2,3) (3,3)),
+ * and within a class those of [Phi Gamma] come first. */
+typedef struct {
+    int count[SINS_SAMPLE_CLASSES];      /* columns of each class */
+    int mean_count[SINS_SAMPLE_CLASSES]; /* of which from [Phi Gamma] */
+    int start[SINS_SAMPLE_CLASSES];      /* first column of each class, in source */
+    int data_start[SINS_SAMPLE_CLASSES]; /* first double of each class, in data */
+    int source[SINS_SAMPLE_COLUMNS];     /* index in [z; u; n] of each column */
+    double data[SINS_SAMPLE_COLUMNS * SINS_PADDED] SINS_ALIGNED;
+} SinsSampleColumns;
+
+/* z_next[0 .. SINS_PADDED-1] = sum over the columns k of m (those of [Phi Gamma] only when
+ * with_noise is 0) of v[source[k]] times column k (rows outside its range are zero). */
+void sins_kernel_sample(const SinsSampleColumns *m, int with_noise, const double *v,
                         double *z_next);
 
 /* out = a b for n x n matrices (out row-major n x n), over the nonzeros of a:

@@ -19,35 +19,61 @@ typedef double SINS_KERNEL(Lanes);
 #define LANE_WIDTH (SINS_LANE_BYTES / 8)
 #define ZERO ((LANES){0.0}) /* every lane zero (not memset: GCC makes that a slow rep stos) */
 
-static void SINS_KERNEL(sample)(int count, const double *restrict columns,
-                                const int *restrict source, const double *restrict v,
-                                double *restrict z_next)
+/* The columns of one class (rows groups first .. last) into acc; first and last are
+ * constants where it is called, so acc stays in registers. */
+static inline void SINS_KERNEL(sample_class)(int first, int last, int count,
+                                             const double *restrict data,
+                                             const int *restrict source,
+                                             const double *restrict v,
+                                             LANES acc[SINS_SAMPLE_SETS][SINS_PADDED / LANE_WIDTH])
 {
-    /* several sets, so that consecutive columns do not wait on each other's additions */
-    enum { GROUPS = SINS_PADDED / LANE_WIDTH, SETS = SINS_SAMPLE_SETS };
-    LANES acc[SETS][GROUPS];
+    enum { PER_GROUP = SINS_ROW_GROUP / LANE_WIDTH, SETS = SINS_SAMPLE_SETS };
+    const int width = (last - first + 1) * PER_GROUP; /* vectors per column */
     int k = 0, set, g;
-    for (set = 0; set < SETS; ++set) {
-        for (g = 0; g < GROUPS; ++g) {
-            acc[set][g] = ZERO;
-        }
-    }
     for (; k + SETS <= count; k += SETS) {
         for (set = 0; set < SETS; ++set) {
             const double x = v[source[k + set]];
-            const LANES *column = (const LANES *)(columns + (k + set) * SINS_PADDED);
-            for (g = 0; g < GROUPS; ++g) {
-                acc[set][g] += x * column[g];
+            const LANES *column = (const LANES *)(data + (k + set) * width * LANE_WIDTH);
+            for (g = 0; g < width; ++g) {
+                acc[set][first * PER_GROUP + g] += x * column[g];
             }
         }
     }
     for (; k < count; ++k) {
         const double x = v[source[k]];
-        const LANES *column = (const LANES *)(columns + k * SINS_PADDED);
-        for (g = 0; g < GROUPS; ++g) {
-            acc[0][g] += x * column[g];
+        const LANES *column = (const LANES *)(data + k * width * LANE_WIDTH);
+        for (g = 0; g < width; ++g) {
+            acc[0][first * PER_GROUP + g] += x * column[g];
         }
     }
+}
+
+static void SINS_KERNEL(sample)(const SinsSampleColumns *restrict m, int with_noise,
+                                const double *restrict v, double *restrict z_next)
+{
+    /* several sets, so that consecutive columns do not wait on each other's additions */
+    enum { GROUPS = SINS_PADDED / LANE_WIDTH, SETS = SINS_SAMPLE_SETS };
+    LANES acc[SETS][GROUPS];
+    int set, g;
+    for (set = 0; set < SETS; ++set) {
+        for (g = 0; g < GROUPS; ++g) {
+            acc[set][g] = ZERO;
+        }
+    }
+#define SAMPLE_CLASS(q, first, last)                                                         \
+    SINS_KERNEL(sample_class)(first, last, with_noise ? m->count[q] : m->mean_count[q],     \
+                              m->data + m->data_start[q], m->source + m->start[q], v, acc)
+    SAMPLE_CLASS(0, 0, 0);
+    SAMPLE_CLASS(1, 0, 1);
+    SAMPLE_CLASS(2, 0, 2);
+    SAMPLE_CLASS(3, 0, 3);
+    SAMPLE_CLASS(4, 1, 1);
+    SAMPLE_CLASS(5, 1, 2);
+    SAMPLE_CLASS(6, 1, 3);
+    SAMPLE_CLASS(7, 2, 2);
+    SAMPLE_CLASS(8, 2, 3);
+    SAMPLE_CLASS(9, 3, 3);
+#undef SAMPLE_CLASS
     for (set = 1; set < SETS; ++set) {
         for (g = 0; g < GROUPS; ++g) {
             acc[0][g] += acc[set][g];
