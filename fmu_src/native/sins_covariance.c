@@ -6,6 +6,25 @@
 
 
 #define MAXN SINS_MAX_STATES
+#define P SINS_PADDED /* row stride of every matrix here: whole vectors, zeros after column n */
+
+/* src (n x n, row stride n) into dst (row stride P, zeros after column n). */
+static void to_padded(int n, const double *src, double *dst)
+{
+    int i;
+    memset(dst, 0, (size_t)(n * P) * sizeof *dst);
+    for (i = 0; i < n; ++i) {
+        memcpy(dst + i * P, src + i * n, (size_t)n * sizeof *src);
+    }
+}
+
+static void from_padded(int n, const double *src, double *dst)
+{
+    int i;
+    for (i = 0; i < n; ++i) {
+        memcpy(dst + i * n, src + i * P, (size_t)n * sizeof *src);
+    }
+}
 
 /* Branch-free: whether an entry is zero is unpredictable, and mispredictions cost more
  * than the stores. */
@@ -16,7 +35,7 @@ static void pattern_of(int n, const double *a, SinsPattern *p)
         p->start[i] = count;
         for (j = 0; j < n; ++j) {
             p->col[count] = j;
-            count += a[i * n + j] != 0.0;
+            count += a[i * P + j] != 0.0;
         }
     }
     p->start[n] = count;
@@ -26,34 +45,29 @@ static void pattern_of(int n, const double *a, SinsPattern *p)
 static void sparse_multiply(int n, const double *a, const SinsPattern *pa, const double *b,
                             double *out)
 {
-    double padded[MAXN * SINS_PADDED] = {0.0};
-    int k;
-    for (k = 0; k < n; ++k) {
-        memcpy(padded + k * SINS_PADDED, b + k * n, (size_t)n * sizeof *b);
-    }
-    sins_kernel_sparse_rows(n, a, pa->start, pa->col, padded, out);
+    sins_kernel_sparse_rows(n, a, pa->start, pa->col, b, out);
 }
 
 /* out = a m a^T + q for symmetric m and q, exactly symmetric, as a (a m)^T + q, with pa the
- * nonzeros of a; out must not alias m or work (2 n x n scratch). */
+ * nonzeros of a; out must not alias m or work (2 scratch matrices, stride MAXN P). */
 static void sandwich(int n, const double *a, const SinsPattern *pa, const double *m,
                      const double *q, double *out, double *work)
 {
-    double *am = work, *transposed = work + MAXN * MAXN;
+    double *am = work, *transposed = work + MAXN * P;
     int i, j;
     sparse_multiply(n, a, pa, m, am);
-    for (i = 0; i < n; ++i) {
+    for (i = 0; i < n; ++i) { /* the padding of transposed stays zero */
         for (j = 0; j < n; ++j) {
-            transposed[j * n + i] = am[i * n + j];
+            transposed[j * P + i] = am[i * P + j];
         }
     }
     sparse_multiply(n, a, pa, transposed, out);
     for (i = 0; i < n; ++i) {
         for (j = 0; j < i; ++j) {
-            out[i * n + j] += q[i * n + j];
-            out[j * n + i] = out[i * n + j];
+            out[i * P + j] += q[i * P + j];
+            out[j * P + i] = out[i * P + j];
         }
-        out[i * n + i] += q[i * n + i];
+        out[i * P + i] += q[i * P + i];
     }
 }
 
@@ -69,7 +83,7 @@ static void block_sigmas(int n, int m, const double *p0, const SinsBlockOperator
     memset(merged, 0, (size_t)(groups * groups) * sizeof *merged);
     for (c = 0; c < n; ++c) { /* P0 summed over the states of each coordinate */
         for (c2 = c; c2 < n; ++c2) {
-            merged[ops->slot[c * n + c2]] += ops->factor[c * n + c2] * p0[c * n + c2];
+            merged[ops->slot[c * n + c2]] += ops->factor[c * n + c2] * p0[c * P + c2];
         }
     }
     for (c = 0; c < groups; ++c) { /* merged holds both halves above the diagonal: 2 p0 */
@@ -89,7 +103,7 @@ static void block_sigmas(int n, int m, const double *p0, const SinsBlockOperator
 
 /* A_j, Q_j for j = 1 .. last into a, q: A_1 = Phi, Q_1 = Qd, A_j+1 = Phi A_j,
  * Q_j+1 = Phi Q_j Phi^T + Qd. Calls record(j, a, q, context) after each j when given.
- * work holds 3 n x n scratch matrices (stride MAXN * MAXN). */
+ * work holds 3 scratch matrices (stride MAXN P). */
 static void powers(int n, const double *phi, const double *qd, int last, double *a, double *q,
                    double *work, void (*record)(int, const double *, const double *, void *),
                    void *context)
@@ -97,7 +111,7 @@ static void powers(int n, const double *phi, const double *qd, int last, double 
     static const SinsPattern empty;
     SinsPattern pphi = empty;
     int j;
-    const size_t bytes = (size_t)(n * n) * sizeof *a;
+    const size_t bytes = (size_t)(n * P) * sizeof *a;
     pattern_of(n, phi, &pphi);
     memcpy(a, phi, bytes);
     memcpy(q, qd, bytes);
@@ -110,7 +124,7 @@ static void powers(int n, const double *phi, const double *qd, int last, double 
         }
         sparse_multiply(n, phi, &pphi, a, work);
         memcpy(a, work, bytes);
-        sandwich(n, phi, &pphi, q, qd, work, work + MAXN * MAXN);
+        sandwich(n, phi, &pphi, q, qd, work, work + MAXN * P);
         memcpy(q, work, bytes);
     }
 }
@@ -124,14 +138,13 @@ static void record_rows(int j, const double *a, const double *q, void *context)
 {
     const Recorder *rec = context;
     const SinsBlockOperators *ops = rec->ops;
-    const int n = rec->c->n;
     int r, g;
     for (r = 0; r < rec->c->m; ++r) {
         const int row = rec->c->rows[r];
         for (g = 0; g < ops->groups; ++g) {
-            rec->ops->a_rows[(r * MAXN + g) * SINS_BLOCK + (j - 1)] = a[row * n + ops->member[g]];
+            rec->ops->a_rows[(r * MAXN + g) * SINS_BLOCK + (j - 1)] = a[row * P + ops->member[g]];
         }
-        rec->ops->q_diag[r * SINS_BLOCK + (j - 1)] = q[row * n + row];
+        rec->ops->q_diag[r * SINS_BLOCK + (j - 1)] = q[row * P + row];
     }
 }
 
@@ -148,7 +161,7 @@ static int joins(const SinsCovariance *c, const SinsBlockOperators *ops, int s, 
             return 0;
         }
     }
-    if (phi[s * n + s] != phi[t * n + t]) {
+    if (phi[s * P + s] != phi[t * P + t]) {
         return 0;
     }
     for (i = 0; i < n; ++i) {
@@ -156,10 +169,10 @@ static int joins(const SinsCovariance *c, const SinsBlockOperators *ops, int s, 
             continue;
         }
         if (ops->group[i] == ops->group[t]) { /* a state of the coordinate (t included) */
-            if (phi[i * n + s] != 0.0 || phi[s * n + i] != 0.0) {
+            if (phi[i * P + s] != 0.0 || phi[s * P + i] != 0.0) {
                 return 0;
             }
-        } else if (phi[i * n + s] != phi[i * n + t]) {
+        } else if (phi[i * P + s] != phi[i * P + t]) {
             return 0;
         }
     }
@@ -202,7 +215,6 @@ static void merge_states(const SinsCovariance *c, SinsBlockOperators *ops)
 /* The slot holding the operators of d->step, computed into the next slot if none does. */
 static int operators(SinsCovariance *c, const SinsDiscretisation *d)
 {
-    const size_t bytes = (size_t)(c->n * c->n) * sizeof(double);
     int slot;
     Recorder rec;
     SinsBlockOperators *ops;
@@ -215,12 +227,12 @@ static int operators(SinsCovariance *c, const SinsDiscretisation *d)
     c->next_slot = (slot + 1) % SINS_BLOCK_CACHE;
     ops = &c->ops[slot];
     ops->step = d->step;
-    memcpy(ops->phi, d->phi, bytes);
-    memcpy(ops->qd, d->qd, bytes);
+    to_padded(c->n, d->phi, ops->phi);
+    to_padded(c->n, d->qd, ops->qd);
     merge_states(c, ops);
     rec.c = c;
     rec.ops = ops;
-    powers(c->n, d->phi, d->qd, SINS_BLOCK, ops->a_end, ops->q_end, c->work[0], record_rows,
+    powers(c->n, ops->phi, ops->qd, SINS_BLOCK, ops->a_end, ops->q_end, c->work[0], record_rows,
            &rec);
     pattern_of(c->n, ops->a_end, &ops->a_end_pattern);
     return slot;
@@ -231,13 +243,14 @@ static void refresh_base_sigma(SinsCovariance *c)
     int r;
     for (r = 0; r < c->m; ++r) {
         const int row = c->rows[r];
-        c->sigma_base[r] = sqrt(fabs(c->base[row * c->n + row]));
+        c->sigma_base[r] = sqrt(fabs(c->base[row * P + row]));
     }
 }
 
 void sins_covariance_init(SinsCovariance *c, int n, const int *rows, int m)
 {
     int slot;
+    memset(c->work, 0, sizeof c->work); /* zero padding, kept by every product */
     c->n = n;
     c->m = m;
     memcpy(c->rows, rows, (size_t)m * sizeof *rows);
@@ -252,7 +265,7 @@ void sins_covariance_init(SinsCovariance *c, int n, const int *rows, int m)
 
 void sins_covariance_reset(SinsCovariance *c, const double *p0)
 {
-    memcpy(c->base, p0, (size_t)(c->n * c->n) * sizeof *p0);
+    to_padded(c->n, p0, c->base);
     c->block_step = c->last_step = 0.0;
     c->offset = 0;
     c->block_slot = -1;
@@ -288,13 +301,20 @@ static void start_block(SinsCovariance *c, int slot)
     c->block_step = c->ops[slot].step;
 }
 
-void sins_covariance_matrix(SinsCovariance *c, double *out)
+/* The current P, padded, into out (not work[0 .. 4]). */
+static void current_matrix(SinsCovariance *c, double *out)
 {
     if (c->offset == 0) {
-        memcpy(out, c->base, (size_t)(c->n * c->n) * sizeof *out);
+        memcpy(out, c->base, (size_t)(c->n * P) * sizeof *out);
     } else {
         block_matrix(c, c->block_slot, c->offset, out);
     }
+}
+
+void sins_covariance_matrix(SinsCovariance *c, double *out)
+{
+    current_matrix(c, c->work[5]);
+    from_padded(c->n, c->work[5], out);
 }
 
 void sins_covariance_step(SinsCovariance *c, const SinsDiscretisation *d)
@@ -306,17 +326,19 @@ void sins_covariance_step(SinsCovariance *c, const SinsDiscretisation *d)
         /* a block ends here only when it is used up, so its operators are those of h */
         if (c->offset) {
             block_matrix(c, c->block_slot, c->offset, c->work[5]);
-            memcpy(c->base, c->work[5], (size_t)(c->n * c->n) * sizeof *c->base);
+            memcpy(c->base, c->work[5], (size_t)(c->n * P) * sizeof *c->base);
         }
         start_block(c, operators(c, d));
         c->offset = 1;
     } else {
         static const SinsPattern empty;
         SinsPattern pphi = empty;
-        double *current = c->work[5];
-        sins_covariance_matrix(c, current);
-        pattern_of(c->n, d->phi, &pphi);
-        sandwich(c->n, d->phi, &pphi, current, d->qd, c->base, c->work[0]);
+        double *current = c->work[5], *phi = c->work[3], *qd = c->work[4];
+        current_matrix(c, current);
+        to_padded(c->n, d->phi, phi);
+        to_padded(c->n, d->qd, qd);
+        pattern_of(c->n, phi, &pphi);
+        sandwich(c->n, phi, &pphi, current, qd, c->base, c->work[0]);
         c->block_step = 0.0;
         c->block_slot = -1;
         c->offset = 0;

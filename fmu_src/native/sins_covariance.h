@@ -17,7 +17,9 @@
  * A block starts when a step size is used twice in a row; any other step size takes one
  * ordinary step. The block depends only on its origin P0, h and the offset in it, so those
  * (with the last step size) restore a run that continues bit for bit. The structure holds
- * no pointers: copying it copies the covariance. */
+ * no pointers: copying it copies the covariance. Its matrices are n x n with row stride
+ * SINS_PADDED and zeros after column n (whole vectors for the kernels); the functions take
+ * and give plain n x n ones. */
 #ifndef SINS_COVARIANCE_H
 #define SINS_COVARIANCE_H
 
@@ -36,8 +38,8 @@ typedef struct {
  * one step size (with its Phi and Qd, from which any A_j, Q_j is recomputed). */
 typedef struct {
     double step;                                                 /* h [s]; 0 = empty slot */
-    double phi[SINS_MAX_STATES * SINS_MAX_STATES];
-    double qd[SINS_MAX_STATES * SINS_MAX_STATES];
+    double phi[SINS_MAX_STATES * SINS_PADDED];
+    double qd[SINS_MAX_STATES * SINS_PADDED];
     int groups;                  /* merged coordinates */
     int group[SINS_MAX_STATES];  /* the coordinate of each state */
     int member[SINS_MAX_STATES]; /* a state of each coordinate (its first) */
@@ -46,8 +48,8 @@ typedef struct {
     double factor[SINS_MAX_STATES * SINS_MAX_STATES];
     double a_rows[SINS_N_ERROR * SINS_MAX_STATES * SINS_BLOCK] SINS_ALIGNED; /* [r][g][j-1] */
     double q_diag[SINS_N_ERROR * SINS_BLOCK];                   /* [r][j - 1] */
-    double a_end[SINS_MAX_STATES * SINS_MAX_STATES];            /* Phi^SINS_BLOCK */
-    double q_end[SINS_MAX_STATES * SINS_MAX_STATES];            /* Q_SINS_BLOCK */
+    double a_end[SINS_MAX_STATES * SINS_PADDED]; /* Phi^SINS_BLOCK */
+    double q_end[SINS_MAX_STATES * SINS_PADDED]; /* Q_SINS_BLOCK */
     SinsPattern a_end_pattern;
 } SinsBlockOperators;
 
@@ -55,7 +57,7 @@ typedef struct {
     int n;                      /* states */
     int m;                      /* rows whose 1-sigma is kept */
     int rows[SINS_N_ERROR];     /* their state indices */
-    double base[SINS_MAX_STATES * SINS_MAX_STATES]; /* P0: origin of the running block */
+    double base[SINS_MAX_STATES * SINS_PADDED]; /* P0: origin of the running block */
     double block_step;          /* h of the running block [s]; 0 = none */
     double last_step;           /* h of the last step [s]; 0 = none */
     int offset;                 /* steps taken in the running block, 0 .. SINS_BLOCK */
@@ -64,7 +66,7 @@ typedef struct {
     SinsBlockOperators ops[SINS_BLOCK_CACHE];
     double sigma_stack[SINS_BLOCK * SINS_N_ERROR]; /* [j - 1][r] of the running block */
     double sigma_base[SINS_N_ERROR];               /* of the base itself */
-    double work[6][SINS_MAX_STATES * SINS_MAX_STATES]; /* scratch */
+    double work[6][SINS_MAX_STATES * SINS_PADDED]; /* scratch */
 } SinsCovariance;
 
 /* Set up for n states and the m rows rows[0 .. m-1]; no block operators yet. */

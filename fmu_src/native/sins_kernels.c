@@ -149,9 +149,9 @@ void sins_kernel_sample(const SinsSampleColumns *m, int with_noise, const double
 }
 
 void sins_kernel_sparse_rows(int n, const double *a, const int *start, const int *col,
-                             const double *b_padded, double *out)
+                             const double *b, double *out)
 {
-    DISPATCH(sparse_rows, (n, a, start, col, b_padded, out))
+    DISPATCH(sparse_rows, (n, a, start, col, b, out))
 }
 
 void sins_kernel_block_sigmas(int n, int m, const double *w, const int *dense, int dense_count,

@@ -44,11 +44,11 @@ typedef struct {
 void sins_kernel_sample(const SinsSampleColumns *m, int with_noise, const double *v,
                         double *z_next);
 
-/* out = a b for n x n matrices (out row-major n x n), over the nonzeros of a:
- * row i's are the columns col[start[i] .. start[i+1]-1]; b row-padded (row k at
- * b_padded + k SINS_PADDED). */
+/* out = a b for n x n matrices with row stride SINS_PADDED (zeros after column n), over
+ * the nonzeros of a: row i's are the columns col[start[i] .. start[i+1]-1]. Writes whole
+ * padded rows of out (zeros after column n, as b has). */
 void sins_kernel_sparse_rows(int n, const double *a, const int *start, const int *col,
-                             const double *b_padded, double *out);
+                             const double *b, double *out);
 
 /* For each of m rows r and step j < SINS_BLOCK of a block, the quadratic form
  * variance[r][j] = q_diag[r][j] + sum over c <= k of w[c][k] a_c a_k, with

@@ -83,7 +83,7 @@ static void SINS_KERNEL(sample)(const SinsSampleColumns *restrict m, int with_no
 }
 
 static void SINS_KERNEL(sparse_rows)(int n, const double *restrict a, const int *restrict start,
-                                     const int *restrict col, const double *restrict b_padded,
+                                     const int *restrict col, const double *restrict b,
                                      double *restrict out)
 {
     enum { GROUPS = SINS_PADDED / LANE_WIDTH };
@@ -94,13 +94,13 @@ static void SINS_KERNEL(sparse_rows)(int n, const double *restrict a, const int 
             row[g] = ZERO;
         }
         for (e = start[i]; e < start[i + 1]; ++e) {
-            const double x = a[i * n + col[e]];
-            const LANES *source = (const LANES *)(b_padded + col[e] * SINS_PADDED);
+            const double x = a[i * SINS_PADDED + col[e]];
+            const LANES *source = (const LANES *)(b + col[e] * SINS_PADDED);
             for (g = 0; g < GROUPS; ++g) {
                 row[g] += x * source[g];
             }
         }
-        memcpy(out + i * n, row, (size_t)n * sizeof *out);
+        memcpy(out + i * SINS_PADDED, row, sizeof row);
     }
 }
 
