@@ -311,6 +311,11 @@ static void current_matrix(SinsCovariance *c, double *out)
     }
 }
 
+void sins_covariance_origin(const SinsCovariance *c, double *out)
+{
+    from_padded(c->n, c->base, out);
+}
+
 void sins_covariance_matrix(SinsCovariance *c, double *out)
 {
     current_matrix(c, c->work[5]);

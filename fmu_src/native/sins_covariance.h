@@ -84,6 +84,9 @@ const double *sins_covariance_sigma(const SinsCovariance *c);
 /* The current P into out (n x n; out must not be c->work). */
 void sins_covariance_matrix(SinsCovariance *c, double *out);
 
+/* The origin P0 of the running block (P itself when none runs) into out (n x n). */
+void sins_covariance_origin(const SinsCovariance *c, double *out);
+
 /* Restore: P0 = origin (copied first, so it may be a work matrix of c), the running block (block_step, offset; block the discretisation
  * of block_step when offset > 0) and the last step size. The caller checks the values:
  * 0 <= offset <= SINS_BLOCK, offset > 0 exactly when block_step > 0. */

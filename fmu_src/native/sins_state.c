@@ -101,11 +101,13 @@ void sins_state_write(const SinsModel *m, unsigned char *buf)
     }
     if (m->has_run) {
         const SinsCovariance *c = &m->run.covariance;
+        double origin[SINS_MAX_STATES * SINS_MAX_STATES];
         put_f64(buf + 448, c->block_step);
         put_f64(buf + 456, c->last_step);
         put_u64(buf + 464, (uint64_t)c->offset);
+        sins_covariance_origin(c, origin);
         for (i = 0; i < n * n; ++i) {
-            put_f64(buf + SINS_STATE_HEADER + 8 * (n + i), c->base[i]);
+            put_f64(buf + SINS_STATE_HEADER + 8 * (n + i), origin[i]);
         }
     } else {
         memset(buf + 448, 0, 24);
