@@ -218,38 +218,41 @@ int sins_instance_set_boolean(SinsInstance *inst, unsigned vr, int value)
     return SINS_OK;
 }
 
+/* "doStep at t = <t> s failed: <why>" into inst->message; returns SINS_ERROR. The time is
+ * formatted here only: its shortest round-trip text costs more than a model step. */
+static int step_failed(SinsInstance *inst, double t, const char *why)
+{
+    char at[40];
+    sins_format_double(t, at, sizeof at);
+    snprintf(inst->message, sizeof inst->message, "doStep at t = %s s failed: %s", at, why);
+    return SINS_ERROR;
+}
+
 int sins_instance_do_step(SinsInstance *inst, double t, double h)
 {
-    char at[40], why[400];
+    char why[400], text[40];
     double ext[SINS_N_INPUTS];
     int k;
-    sins_format_double(t, at, sizeof at);
     if (inst->model.phase != SINS_PHASE_STEP || !inst->model.has_run) {
-        snprintf(inst->message, sizeof inst->message, "doStep at t = %s s failed: %s", at,
-                 inst->init_error[0] != '\0' ? inst->init_error
-                                              : "doStep called before initialisation");
-        return SINS_ERROR;
+        return step_failed(inst, t,
+                           inst->init_error[0] != '\0' ? inst->init_error
+                                                        : "doStep called before initialisation");
     }
     k = bad_input(inst);
     if (k >= 0) {
         input_message(inst, k, why, sizeof why);
-        snprintf(inst->message, sizeof inst->message, "doStep at t = %s s failed: %s", at, why);
-        return SINS_ERROR;
+        return step_failed(inst, t, why);
     }
     if (!(h > 0.0 && isfinite(h))) {
-        sins_format_double(h, why, sizeof why);
-        snprintf(inst->message, sizeof inst->message,
-                 "doStep at t = %s s failed: communication step size must be finite and > 0 "
-                 "s, got %s",
-                 at, why);
-        return SINS_ERROR;
+        sins_format_double(h, text, sizeof text);
+        snprintf(why, sizeof why, "communication step size must be finite and > 0 s, got %s",
+                 text);
+        return step_failed(inst, t, why);
     }
     external_inputs(inst, ext);
     sins_stepper_set_external(&inst->model.run, ext);
     if (sins_stepper_step(&inst->model.run, h) != 0) {
-        snprintf(inst->message, sizeof inst->message,
-                 "doStep at t = %s s failed: the discretisation failed (out of memory)", at);
-        return SINS_ERROR;
+        return step_failed(inst, t, "the discretisation failed (out of memory)");
     }
     sins_stepper_outputs(&inst->model.run, inst->outputs);
     return SINS_OK;
