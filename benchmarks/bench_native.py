@@ -6,7 +6,9 @@
    step);
 2. the raw C step (``native/bench_step.c``, no FMI) against the Python ``Stepper.step``,
    with every sensor error source active (the 27-state earth_rate model), and, for
-   scale, with the defaults (9 states);
+   scale, with the defaults (9 states); C and Python runs alternate, best of each, and the
+   C step is timed for every instruction-set version of its kernels the CPU runs (the FMU
+   uses the best one);
 3. the whole paper scenario (180 s at 0.01 s, defaults) through FMPy: native FMU against
    the Python FMU.
 
@@ -93,9 +95,8 @@ def time_fmpy(fmu: Path, steps: int, start: dict[str, object] | None = None) -> 
     return time.perf_counter() - begin
 
 
-def time_c_step(tmp: Path, steps: int, repeats: int, config: str) -> float:
-    """Nanoseconds per raw C step, from native/bench_step.c compiled as the FMU is;
-    ``config`` is ``all`` (every source) or ``defaults``."""
+def compile_c_step(tmp: Path) -> Path:
+    """native/bench_step.c linked with the core, compiled as the FMU is."""
     from sinsfmu.native_build import CORE_SOURCES, NATIVE_DIR, OPTIMISATION, compiler
 
     exe = tmp / "bench_step"
@@ -113,28 +114,53 @@ def time_c_step(tmp: Path, steps: int, repeats: int, config: str) -> float:
         ],
         check=True,
     )
-    out = subprocess.run(
-        [str(exe), str(steps), str(repeats), config], check=True, capture_output=True, text=True
-    ).stdout
-    print(f"  C core:           {out.strip()}")
-    return float(out.split(":")[1].split("ns/step")[0])
+    return exe
 
 
-def time_python_step(steps: int, repeats: int, config: str) -> float:
-    """Nanoseconds per Python Stepper.step with the parameters of ``config``."""
+ISAS = {4: "x86-64-v4 (AVX-512)", 3: "x86-64-v3 (AVX2)", 0: "baseline"}
+
+
+def time_c_step(exe: Path, steps: int, config: str, isa: int) -> float | None:
+    """Nanoseconds per raw C step (best of 3 runs in one process), or None when the CPU
+    cannot run the instruction set ``isa``; ``config`` is ``all`` or ``defaults``."""
+    run = subprocess.run(
+        [str(exe), str(steps), "3", config, str(isa)], capture_output=True, text=True
+    )
+    if run.returncode == 2:
+        return None
+    run.check_returncode()
+    return float(run.stdout.split(":")[1].split("ns/step")[0])
+
+
+def time_python_step(steps: int, config: str) -> tuple[float, int]:
+    """Nanoseconds per Python Stepper.step with the parameters of ``config``, and the
+    number of states."""
     from sinsfmu.params import SinsParameters
     from sinsfmu.stepper import Stepper
 
-    best = float("inf")
+    stepper = Stepper(SinsParameters.from_flat(ALL_SOURCES if config == "all" else {}))
+    stepper.step(STEP)  # discretise outside the timed loop
+    begin = time.perf_counter()
+    for _ in range(steps):
+        stepper.step(STEP)
+    return (time.perf_counter() - begin) / steps * 1e9, stepper.n_states
+
+
+def compare_steps(exe: Path, steps: int, repeats: int, config: str) -> None:
+    """Part 2 for one configuration: C and Python alternately, best of ``repeats`` each."""
+    best_c: dict[int, float] = {}
+    best_py, n_states = float("inf"), 0
     for _ in range(repeats):
-        stepper = Stepper(SinsParameters.from_flat(ALL_SOURCES if config == "all" else {}))
-        stepper.step(STEP)  # discretise outside the timed loop
-        begin = time.perf_counter()
-        for _ in range(steps):
-            stepper.step(STEP)
-        best = min(best, time.perf_counter() - begin)
-    print(f"  Python Stepper:   {stepper.n_states} states: {best / steps * 1e9:.1f} ns/step")
-    return best / steps * 1e9
+        for isa in ISAS:
+            ns = time_c_step(exe, steps, config, isa)
+            if ns is not None:
+                best_c[isa] = min(best_c.get(isa, float("inf")), ns)
+        py_ns, n_states = time_python_step(steps, config)
+        best_py = min(best_py, py_ns)
+    print(f"  Python Stepper    {best_py:8.1f} ns/step ({n_states} states)")
+    for isa, ns in best_c.items():
+        print(f"  C, {ISAS[isa]:<20} {ns:8.1f} ns/step  ratio Python / C {best_py / ns:6.2f}")
+    print("  (target >= 20 with every source, for the version the FMU runs: the first)")
 
 
 def main() -> None:
@@ -154,11 +180,10 @@ def main() -> None:
         print(f"  native FMU        {per['native']:7.2f} us/step")
         print(f"  do-nothing twin   {per['twin']:7.2f} us/step")
         print(f"  ratio             {per['native'] / per['twin']:7.2f} (target <= 1.2)")
+        exe = compile_c_step(tmp)
         for config, label in (("all", "every sensor source active"), ("defaults", "defaults")):
-            print(f"2. one step, {label}, {args.steps} steps")
-            c_ns = time_c_step(tmp, args.steps, args.repeats, config)
-            py_ns = time_python_step(args.steps, args.repeats, config)
-            print(f"  ratio Python / C  {py_ns / c_ns:7.2f} (target >= 20 with every source)")
+            print(f"2. one step, {label}, {args.steps} steps of {STEP} s")
+            compare_steps(exe, args.steps, args.repeats, config)
         print("3. paper scenario (defaults, 180 s at 0.01 s) through FMPy")
         print(f"  native FMU        {best['native']:7.3f} s")
         print(f"  Python FMU        {best['python']:7.3f} s")

@@ -1,6 +1,8 @@
 /* Raw cost of one model step in C (no FMI, no outputs): argv[1] steps of 0.01 s, best of
  * argv[2] runs; prints ns per step. argv[3] "all" (default): every sensor error source
- * active, earth_rate mode (the 27-state model); "defaults": the FMU's defaults (9 states). */
+ * active, earth_rate mode (the 27-state model); "defaults": the FMU's defaults (9 states).
+ * argv[4], if given: the kernels' instruction set (sins_kernels.h: 0, 3 or 4); exits 2 if
+ * the CPU cannot run it. */
 #define _POSIX_C_SOURCE 199309L
 #include <stdio.h>
 #include <stdlib.h>
@@ -8,6 +10,7 @@
 #include <time.h>
 
 #include "sins_core.h"
+#include "sins_kernels.h"
 
 static double now(void)
 {
@@ -26,6 +29,9 @@ int main(int argc, char **argv)
     int r;
     long k;
     sins_params_default(&p);
+    if (argc > 4 && sins_kernel_force_isa(atoi(argv[4])) != 0) {
+        return 2;
+    }
     if (argc > 3 && strcmp(argv[3], "defaults") == 0) {
         goto run;
     }
