@@ -41,12 +41,6 @@ static const double C1 = 4.16666666666666019037e-02, C2 = -1.3888888888874109574
 #define SINS_SIGMA_GROUPS 8
 #define SINS_IN_REGISTER(x) __asm__("" : "+v"(x))
 #include "sins_kernels_body.h"
-#undef SINS_KERNEL
-#undef SINS_LANE_BYTES
-#undef SINS_SAMPLE_SETS
-#undef SINS_SIGMA_ROWS
-#undef SINS_SIGMA_GROUPS
-#undef SINS_IN_REGISTER
 #pragma GCC pop_options
 
 #pragma GCC push_options
@@ -58,12 +52,6 @@ static const double C1 = 4.16666666666666019037e-02, C2 = -1.3888888888874109574
 #define SINS_SIGMA_GROUPS 4
 #define SINS_IN_REGISTER(x) __asm__("" : "+x"(x))
 #include "sins_kernels_body.h"
-#undef SINS_KERNEL
-#undef SINS_LANE_BYTES
-#undef SINS_SAMPLE_SETS
-#undef SINS_SIGMA_ROWS
-#undef SINS_SIGMA_GROUPS
-#undef SINS_IN_REGISTER
 #pragma GCC pop_options
 #else
 #define SINS_MULTIVERSION 0
@@ -84,12 +72,6 @@ static const double C1 = 4.16666666666666019037e-02, C2 = -1.3888888888874109574
 #define SINS_IN_REGISTER(x) ((void)0)
 #endif
 #include "sins_kernels_body.h"
-#undef SINS_KERNEL
-#undef SINS_LANE_BYTES
-#undef SINS_SAMPLE_SETS
-#undef SINS_SIGMA_ROWS
-#undef SINS_SIGMA_GROUPS
-#undef SINS_IN_REGISTER
 
 static int forced_isa = -1;
 

@@ -4,7 +4,8 @@
  * kernel, SINS_SIGMA_ROWS x SINS_SIGMA_GROUPS the accumulators of the block kernel (sized
  * to the set's registers), and SINS_IN_REGISTER(x) a barrier that keeps a loaded vector
  * in a register (GCC would otherwise load it again for each use, and the loads, not the
- * multiply-adds, would bound the kernel); no include guard, on purpose.
+ * multiply-adds, would bound the kernel); no include guard, on purpose, and it undefines
+ * those parameters at its end.
  *
  * Accumulators are GCC/Clang vector values, which stay in registers; a double array is read
  * as vectors through a cast (vector types alias their element type; aligned(8) makes the
@@ -321,3 +322,10 @@ static void SINS_KERNEL(normals)(uint64_t seed, uint64_t first_block, unsigned b
 #undef LANES
 #undef LANE_WIDTH
 #undef ZERO
+/* the parameters too, for the next set */
+#undef SINS_KERNEL
+#undef SINS_LANE_BYTES
+#undef SINS_SAMPLE_SETS
+#undef SINS_SIGMA_ROWS
+#undef SINS_SIGMA_GROUPS
+#undef SINS_IN_REGISTER
