@@ -28,7 +28,7 @@ static const double C1 = 4.16666666666666019037e-02, C2 = -1.3888888888874109574
                     C3 = 2.48015872894767294178e-05, C4 = -2.75573143513906633035e-07,
                     C5 = 2.08757232129817482790e-09, C6 = -1.13596475577881948265e-11;
 
-#if defined(__GNUC__) && !defined(__clang__) && defined(__x86_64__) && \
+#if defined(__GNUC__) && !defined(__clang__) && __GNUC__ >= 12 && defined(__x86_64__) && \
     !defined(SINS_NO_MULTIVERSION)
 #define SINS_MULTIVERSION 1
 
@@ -78,7 +78,7 @@ static int forced_isa = -1;
 static int cpu_runs(int isa)
 {
 #if SINS_MULTIVERSION
-    __builtin_cpu_init();
+    /* libgcc's constructor has read the CPU's features when the library was loaded */
     if (isa == SINS_ISA_X86_64_V4) {
         return __builtin_cpu_supports("x86-64-v4") != 0;
     }

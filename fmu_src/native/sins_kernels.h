@@ -1,8 +1,8 @@
 /* The per-step inner loops, compiled for several instruction sets and chosen at run time.
  *
  * sins_kernels_body.h is compiled once per instruction set, with vectors of that set's
- * width: on x86-64 with GCC for x86-64-v4 (AVX-512), x86-64-v3 (AVX2 + FMA) and the
- * baseline (SSE2), and each call runs the best one the CPU supports (the CPU's features as
+ * width: on x86-64 with GCC 12 or later for x86-64-v4 (AVX-512), x86-64-v3 (AVX2 + FMA)
+ * and the baseline (SSE2), and each call runs the best one the CPU supports (the CPU's features as
  * GCC's __builtin_cpu_supports reports them, OS support for the registers included);
  * elsewhere once, for the compiler's target. The versions differ only in the last bits
  * (fused multiply-adds, sums in another order), never in the algorithm.
