@@ -226,6 +226,7 @@ static int operators(SinsCovariance *c, const SinsDiscretisation *d)
     slot = c->next_slot;
     c->next_slot = (slot + 1) % SINS_BLOCK_CACHE;
     ops = &c->ops[slot];
+    ++c->builds;
     ops->step = d->step;
     to_padded(c->n, d->phi, ops->phi);
     to_padded(c->n, d->qd, ops->qd);
@@ -258,6 +259,7 @@ void sins_covariance_init(SinsCovariance *c, int n, const int *rows, int m)
         c->ops[slot].step = 0.0;
     }
     c->next_slot = 0;
+    c->builds = 0;
     c->block_slot = -1;
     c->offset = 0;
     c->block_step = c->last_step = 0.0;

@@ -27,7 +27,9 @@
 #include "sins_discretize.h"
 #include "sins_kernels.h"
 
-#define SINS_BLOCK_CACHE 2  /* step sizes whose block operators are kept */
+/* Step sizes whose block operators are kept (about 170 kB each): a master that rotates
+ * through more repeated step sizes rebuilds them, about 0.15 ms each. */
+#define SINS_BLOCK_CACHE 4
 
 /* Nonzeros of an n x n matrix by rows: columns col[start[i] .. start[i+1]-1] of row i. */
 typedef struct {
@@ -64,6 +66,7 @@ typedef struct {
     int offset;                 /* steps taken in the running block, 0 .. SINS_BLOCK */
     int block_slot;             /* operators of the running block */
     int next_slot;              /* slot the next new step size takes */
+    unsigned long builds;       /* block operators computed (for tests of the cache) */
     SinsBlockOperators ops[SINS_BLOCK_CACHE];
     double sigma_stack[SINS_BLOCK * SINS_N_ERROR]; /* [j - 1][r] of the running block */
     double sigma_base[SINS_N_ERROR];               /* of the base itself */

@@ -2,7 +2,8 @@
  * the core sources (no FMI): the discretisation cache computes Phi, Gamma, Qd and S once per
  * distinct step size; a step size that repeats costs no new discretisation, also after
  * more distinct sizes than the cache holds have come and gone; and the exact
- * discretisation makes one 9 s step equal nine 1 s steps to rounding.
+ * discretisation makes one 9 s step equal nine 1 s steps to rounding; the covariance builds
+ * its block operators once per repeated step size, also when a few sizes take turns.
  * Prints "ok" and exits 0 when every check holds.
  * "core_check canonical STEP TIME ..." instead prints sins_canonical_step of each pair (one
  * %.17g per line), for comparison with discretize.canonical_step. */
@@ -57,6 +58,12 @@ int main(int argc, char **argv)
         CHECK(sins_stepper_step(&a, 0.01) == 0); /* in use all along: never evicted */
     }
     CHECK(a.cache_misses == 2 + SINS_CACHE_SIZE + 3);
+
+    sins_stepper_init(&a, &p); /* sizes in turn, each repeated: a block each time */
+    for (k = 0; k < 60; ++k) {
+        CHECK(sins_stepper_step(&a, 0.01 * (1 + (k / 2) % SINS_BLOCK_CACHE)) == 0);
+    }
+    CHECK(a.covariance.builds == SINS_BLOCK_CACHE);
 
     sins_stepper_init(&a, &p);
     sins_stepper_init(&b, &p);
