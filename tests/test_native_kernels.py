@@ -4,12 +4,15 @@ Every instruction-set version this CPU runs (the x86-64-v4 and -v3 builds and th
 are forced in turn) gives the same run as the baseline; the normal stream is the Python
 FMU's (``philox.NormalBuffer``) for every version; Philox4x64-10 blocks are bit-identical
 to ``philox.philox4x64_10`` (itself tested against numpy.random); and the Box-Muller
-log, cos and sin are within an ulp or two of the exact values (mpmath as the oracle).
+log, cos and sin are within an ulp or two of the exact values (mpmath as the oracle). The
+sources also build warning-free with clang (zig's, from PyPI), which compiles the portable
+version only, and give the same run.
 """
 
 from __future__ import annotations
 
 import subprocess
+import sys
 from pathlib import Path
 
 import mpmath
@@ -23,17 +26,20 @@ KERNEL_CHECK = Path(__file__).resolve().parent / "native" / "kernel_check.c"
 BASELINE = 0
 
 
-@pytest.fixture(scope="module")
-def kernel_check(tmp_path_factory: pytest.TempPathFactory) -> Path:
-    """kernel_check.c linked with the core, compiled as the FMU is."""
-    exe = tmp_path_factory.mktemp("kernels") / "kernel_check"
-    command = [compiler(), "-std=c99", *OPTIMISATION, "-Wall", "-Wextra", "-Werror"]
+def _compile(cc: list[str], exe: Path) -> Path:
+    """kernel_check.c linked with the core, compiled as the FMU is, warnings as errors."""
+    command = [*cc, "-std=c99", *OPTIMISATION, "-Wall", "-Wextra", "-Werror"]
     sources = [str(NATIVE_DIR / n) for n in CORE_SOURCES]
     subprocess.run(
         [*command, f"-I{NATIVE_DIR}", "-o", str(exe), str(KERNEL_CHECK), *sources, "-lm"],
         check=True,
     )
     return exe
+
+
+@pytest.fixture(scope="module")
+def kernel_check(tmp_path_factory: pytest.TempPathFactory) -> Path:
+    return _compile([compiler()], tmp_path_factory.mktemp("kernels") / "kernel_check")
 
 
 def _numbers(exe: Path, *args: object) -> np.ndarray:
@@ -64,6 +70,18 @@ def test_every_instruction_set_gives_the_baseline_run(
         other = _numbers(kernel_check, "run", isa, config, 2000).reshape(-1, 28)
         worst = float((np.abs(other - baseline) / scale).max())
         assert worst < 1e-12, f"instruction set {isa}: {worst:.3g} of the output's range"
+
+
+def test_clang_builds_the_sources_and_gives_the_same_run(
+    kernel_check: Path, tmp_path: Path
+) -> None:
+    clang = [sys.executable, "-m", "ziglang", "cc"]
+    exe = _compile(clang, tmp_path / "kernel_check_clang")
+    assert [int(x) for x in _numbers(exe, "isas")] == [BASELINE]  # GCC-only multiversioning
+    expected = _numbers(kernel_check, "run", BASELINE, "all", 2000).reshape(-1, 28)
+    got = _numbers(exe, "run", BASELINE, "all", 2000).reshape(-1, 28)
+    scale = np.abs(expected).max(axis=0) + 1e-300
+    assert float((np.abs(got - expected) / scale).max()) < 1e-12
 
 
 @pytest.mark.parametrize(("seed", "position"), [(7, 0), (12345, 1_000_001), (2**31 - 1, 3)])

@@ -237,9 +237,10 @@ static inline void SINS_KERNEL(sincos_turns)(double u, double *cosine, double *s
     const double cos_x = one_minus_hz + (((1.0 - one_minus_hz) - hz) + z * rc);
     /* quarter turns 0 .. 4 (4 is 0); | rather than ||, so no branches */
     const int odd = (q == 1.0) | (q == 3.0);
+    const int negative_cosine = (q == 1.0) | (q == 2.0), negative_sine = (q == 2.0) | (q == 3.0);
     const double c = odd ? sin_x : cos_x, s = odd ? cos_x : sin_x;
-    *cosine = (q == 1.0) | (q == 2.0) ? -c : c;
-    *sine = (q == 2.0) | (q == 3.0) ? -s : s;
+    *cosine = negative_cosine ? -c : c;
+    *sine = negative_sine ? -s : s;
 }
 
 /* -- Philox4x64-10 -------------------------------------------------------------------------- */
