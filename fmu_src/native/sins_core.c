@@ -131,21 +131,11 @@ const SinsDiscretisation *sins_stepper_discretisation(SinsStepper *s, double h)
 int sins_stepper_step(SinsStepper *s, double h)
 {
     const int n = s->sys.n;
-    const SinsDiscretisation *d;
+    const SinsDiscretisation *d = sins_stepper_discretisation(s, rounded_step(s, h));
     double *v = s->work[s->current], *next = s->work[1 - s->current];
     int k;
-    if (h == s->last_raw_step && s->cache_used[s->last_slot] != 0 &&
-        s->cache[s->last_slot].step == s->last_step) {
-        d = &s->cache[s->last_slot]; /* the common case: the step size repeats */
-        s->cache_used[s->last_slot] = ++s->cache_clock;
-    } else {
-        d = sins_stepper_discretisation(s, rounded_step(s, h));
-        if (d == NULL) {
-            return -1;
-        }
-        s->last_raw_step = h;
-        s->last_step = d->step;
-        s->last_slot = (int)(d - s->cache);
+    if (d == NULL) {
+        return -1;
     }
     /* v = [z; u; n], the order of stepper.py's single product; the next z overwrites the
      * other vector's first SINS_PADDED entries, so its u is written again after */

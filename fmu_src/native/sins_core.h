@@ -60,9 +60,6 @@ typedef struct {
     uint64_t cache_misses; /* discretisations computed (for tests of the cache) */
     double memo_raw[SINS_STEP_MEMO];       /* raw h as the master passed it [s] */
     double memo_canonical[SINS_STEP_MEMO]; /* its sins_canonical_step, 0 = empty [s] */
-    double last_raw_step;                  /* h of the last step as passed [s], 0 = none */
-    double last_step;                      /* its rounded value [s] */
-    int last_slot;                         /* the cache slot that held it */
 } SinsStepper;
 
 /* The step size step [s] rounded to the significant digits a master's arithmetic leaves
