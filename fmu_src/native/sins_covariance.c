@@ -262,13 +262,13 @@ void sins_covariance_init(SinsCovariance *c, int n, const int *rows, int m)
     c->builds = 0;
     c->block_slot = -1;
     c->offset = 0;
-    c->block_step = c->last_step = 0.0;
+    c->last_step = 0.0;
 }
 
 void sins_covariance_reset(SinsCovariance *c, const double *p0)
 {
     to_padded(c->n, p0, c->base);
-    c->block_step = c->last_step = 0.0;
+    c->last_step = 0.0;
     c->offset = 0;
     c->block_slot = -1;
     refresh_base_sigma(c);
@@ -300,7 +300,6 @@ static void start_block(SinsCovariance *c, int slot)
 {
     block_sigmas(c->n, c->m, c->base, &c->ops[slot], c->sigma_stack);
     c->block_slot = slot;
-    c->block_step = c->ops[slot].step;
 }
 
 /* The current P, padded, into out (not work[0 .. 4]). */
@@ -327,7 +326,7 @@ void sins_covariance_matrix(SinsCovariance *c, double *out)
 void sins_covariance_step(SinsCovariance *c, const SinsDiscretisation *d)
 {
     const double h = d->step;
-    if (h == c->block_step && c->offset < SINS_BLOCK) {
+    if (c->offset > 0 && c->offset < SINS_BLOCK && h == c->ops[c->block_slot].step) {
         ++c->offset;
     } else if (h == c->last_step) {
         /* a block ends here only when it is used up, so its operators are those of h */
@@ -346,7 +345,6 @@ void sins_covariance_step(SinsCovariance *c, const SinsDiscretisation *d)
         to_padded(c->n, d->qd, qd);
         pattern_of(c->n, phi, &pphi);
         sandwich(c->n, phi, &pphi, current, qd, c->base, c->work[0]);
-        c->block_step = 0.0;
         c->block_slot = -1;
         c->offset = 0;
         refresh_base_sigma(c);
@@ -354,13 +352,17 @@ void sins_covariance_step(SinsCovariance *c, const SinsDiscretisation *d)
     c->last_step = h;
 }
 
-void sins_covariance_restore(SinsCovariance *c, const double *origin, double block_step,
-                             int offset, double last_step, const SinsDiscretisation *block)
+double sins_covariance_block_step(const SinsCovariance *c)
+{
+    return c->offset > 0 ? c->ops[c->block_slot].step : 0.0;
+}
+
+void sins_covariance_restore(SinsCovariance *c, const double *origin, int offset,
+                             double last_step, const SinsDiscretisation *block)
 {
     sins_covariance_reset(c, origin);
     c->last_step = last_step;
     if (offset > 0) {
-        (void)block_step; /* == block->step */
         start_block(c, operators(c, block));
         c->offset = offset;
     }

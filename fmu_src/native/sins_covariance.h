@@ -61,10 +61,9 @@ typedef struct {
     int m;                      /* rows whose 1-sigma is kept */
     int rows[SINS_N_ERROR];     /* their state indices */
     double base[SINS_MAX_STATES * SINS_PADDED]; /* P0: origin of the running block */
-    double block_step;          /* h of the running block [s]; 0 = none */
     double last_step;           /* h of the last step [s]; 0 = none */
     int offset;                 /* steps taken in the running block, 0 .. SINS_BLOCK */
-    int block_slot;             /* operators of the running block */
+    int block_slot;             /* operators of the running block, -1 when none runs */
     int next_slot;              /* slot the next new step size takes */
     unsigned long builds;       /* block operators computed (for tests of the cache) */
     SinsBlockOperators ops[SINS_BLOCK_CACHE];
@@ -91,10 +90,13 @@ void sins_covariance_matrix(SinsCovariance *c, double *out);
 /* The origin P0 of the running block (P itself when none runs) into out (n x n). */
 void sins_covariance_origin(const SinsCovariance *c, double *out);
 
-/* Restore: P0 = origin (copied first, so it may be a work matrix of c), the running block (block_step, offset; block the discretisation
- * of block_step when offset > 0) and the last step size. The caller checks the values:
- * 0 <= offset <= SINS_BLOCK, offset > 0 exactly when block_step > 0. */
-void sins_covariance_restore(SinsCovariance *c, const double *origin, double block_step,
-                             int offset, double last_step, const SinsDiscretisation *block);
+/* The step size of the running block [s], 0 when none runs. */
+double sins_covariance_block_step(const SinsCovariance *c);
+
+/* Restore: P0 = origin (copied first, so it may be a work matrix of c), offset steps into
+ * a block of the step size of block (its discretisation; ignored when offset is 0), and
+ * the last step size. The caller checks 0 <= offset <= SINS_BLOCK. */
+void sins_covariance_restore(SinsCovariance *c, const double *origin, int offset,
+                             double last_step, const SinsDiscretisation *block);
 
 #endif

@@ -102,7 +102,7 @@ void sins_state_write(const SinsModel *m, unsigned char *buf)
     if (m->has_run) {
         const SinsCovariance *c = &m->run.covariance;
         double origin[SINS_MAX_STATES * SINS_MAX_STATES];
-        put_f64(buf + 448, c->block_step);
+        put_f64(buf + 448, sins_covariance_block_step(c));
         put_f64(buf + 456, c->last_step);
         put_u64(buf + 464, (uint64_t)c->offset);
         sins_covariance_origin(c, origin);
@@ -220,8 +220,8 @@ int sins_state_read(SinsModel *m, const unsigned char *buf, size_t size, char *m
                 sins_release(next);
                 return fail(msg, msg_size, "state's step size cannot be discretised");
             }
-            sins_covariance_restore(&next->run.covariance, origin, block_step,
-                                    (int)get_u64(buf + 464), get_f64(buf + 456), block);
+            sins_covariance_restore(&next->run.covariance, origin, (int)get_u64(buf + 464),
+                                    get_f64(buf + 456), block);
         }
         next->run.time = get_f64(buf + 376);
         next->run.steps = get_u64(buf + 384);
