@@ -72,8 +72,7 @@ void sins_stepper_reset(SinsStepper *s)
         }
     }
     {
-        double *p0 = s->covariance.work[0];
-        memset(p0, 0, (size_t)(n * n) * sizeof *p0);
+        double p0[SINS_MAX_STATES * SINS_MAX_STATES] = {0.0};
         for (i = 0; i < n; ++i) {
             p0[i * n + i] = sys->initial_sigma[i] * sys->initial_sigma[i];
         }

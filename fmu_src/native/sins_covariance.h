@@ -93,9 +93,9 @@ void sins_covariance_origin(const SinsCovariance *c, double *out);
 /* The step size of the running block [s], 0 when none runs. */
 double sins_covariance_block_step(const SinsCovariance *c);
 
-/* Restore: P0 = origin (copied first, so it may be a work matrix of c), offset steps into
- * a block of the step size of block (its discretisation; ignored when offset is 0), and
- * the last step size. The caller checks 0 <= offset <= SINS_BLOCK. */
+/* Restore: P0 = origin (n x n), offset steps into a block of the step size of block (its
+ * discretisation; ignored when offset is 0), and the last step size. The caller checks
+ * 0 <= offset <= SINS_BLOCK. */
 void sins_covariance_restore(SinsCovariance *c, const double *origin, int offset,
                              double last_step, const SinsDiscretisation *block);
 

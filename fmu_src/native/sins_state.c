@@ -209,7 +209,7 @@ int sins_state_read(SinsModel *m, const unsigned char *buf, size_t size, char *m
             sins_stepper_set_states(&next->run, z);
         }
         {
-            double *origin = next->run.covariance.work[5];
+            double origin[SINS_MAX_STATES * SINS_MAX_STATES];
             const double block_step = get_f64(buf + 448);
             const SinsDiscretisation *block = NULL;
             for (i = 0; i < n * n; ++i) {
