@@ -144,10 +144,9 @@ void sins_kernel_block_sigmas(int n, int m, const double *w, const int *dense, i
                             q_diag, out, sigma_stride))
 }
 
-void sins_kernel_normals(uint64_t seed, uint64_t first_block, unsigned blocks, double *first,
-                         double *second)
+void sins_kernel_normals(uint64_t seed, uint64_t first_block, unsigned blocks, double *out)
 {
-    DISPATCH(normals, (seed, first_block, blocks, first, second))
+    DISPATCH(normals, (seed, first_block, blocks, out))
 }
 
 void sins_philox4x64_10(const uint64_t ctr[4], const uint64_t key[2], uint64_t out[4])

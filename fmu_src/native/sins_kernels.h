@@ -63,15 +63,14 @@ void sins_kernel_block_sigmas(int n, int m, const double *w, const int *dense, i
 
 #define SINS_NORMAL_BLOCKS 16 /* Philox blocks per sins_kernel_normals call, at most */
 
-/* The normals of Philox blocks first_block .. first_block + blocks - 1 of the stream of
- * seed (blocks even, <= SINS_NORMAL_BLOCKS): block b's words (w0, w1, w2, w3) are the pairs
- * (w0, w1) and (w2, w3), and pair k's two normals go to first[k], second[k] (Box-Muller
- * and the stream as in sins_philox.h). log, cos and sin are our own (the fdlibm kernels,
- * whose polynomials are accurate to < 1 ulp on the reduced ranges), because libm's scalar
- * calls cost more than the rest of a model step; the reductions are exact (log from the
- * bits of u, the angle in turns before it is multiplied by 2 pi). */
-void sins_kernel_normals(uint64_t seed, uint64_t first_block, unsigned blocks, double *first,
-                         double *second);
+/* The 4 x blocks normals of Philox blocks first_block .. first_block + blocks - 1 of the
+ * stream of seed (blocks even, <= SINS_NORMAL_BLOCKS), in stream order into out: block b's
+ * words (w0, w1, w2, w3) are the Box-Muller pairs (w0, w1) and (w2, w3) (sins_philox.h).
+ * log, cos and sin are our own (the fdlibm kernels, whose polynomials are accurate to
+ * < 1 ulp on the reduced ranges), because libm's scalar calls cost more than the rest of a
+ * model step; the reductions are exact (log from the bits of u, the angle in turns before
+ * it is multiplied by 2 pi). */
+void sins_kernel_normals(uint64_t seed, uint64_t first_block, unsigned blocks, double *out);
 
 /* The baseline kernels' log u and cos, sin of 2 pi u, for u = m 2^-53, 1 <= m <= 2^53
  * (for tests against libm). */

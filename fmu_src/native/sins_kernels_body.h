@@ -300,13 +300,13 @@ static void SINS_KERNEL(box_muller)(unsigned count, const uint64_t *restrict rad
 }
 
 static void SINS_KERNEL(normals)(uint64_t seed, uint64_t first_block, unsigned blocks,
-                                 double *restrict first, double *restrict second)
+                                 double *restrict out)
 {
     uint64_t radius[2 * SINS_NORMAL_BLOCKS], angle[2 * SINS_NORMAL_BLOCKS];
-    unsigned b;
+    double first[2 * SINS_NORMAL_BLOCKS], second[2 * SINS_NORMAL_BLOCKS];
+    unsigned b, k;
     for (b = 0; b < blocks; b += 2) { /* block b: pairs (w0, w1), (w2, w3) */
         uint64_t c[2][4] = {{0}};
-        int k;
         c[0][0] = first_block + b + 1; /* numpy's counter runs one ahead */
         c[1][0] = first_block + b + 2;
         SINS_KERNEL(philox)(c, 2, seed, 0);
@@ -318,6 +318,10 @@ static void SINS_KERNEL(normals)(uint64_t seed, uint64_t first_block, unsigned b
         }
     }
     SINS_KERNEL(box_muller)(2 * blocks, radius, angle, first, second);
+    for (k = 0; k < 2 * blocks; ++k) { /* pair k's normals are the stream's 2k and 2k + 1 */
+        out[2 * k] = first[k];
+        out[2 * k + 1] = second[k];
+    }
 }
 
 #undef LANES

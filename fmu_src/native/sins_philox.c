@@ -21,13 +21,7 @@ void sins_normals_seek(SinsNormalStream *s, uint64_t position)
 static void refill(SinsNormalStream *s)
 {
     const uint64_t first = s->position / 4;
-    double first_normals[SINS_NORMAL_BUFFER / 2], second_normals[SINS_NORMAL_BUFFER / 2];
-    unsigned k;
-    sins_kernel_normals(s->seed, first, SINS_NORMAL_BUFFER / 4, first_normals, second_normals);
-    for (k = 0; k < SINS_NORMAL_BUFFER / 2; ++k) {
-        s->normals[2 * k] = first_normals[k];
-        s->normals[2 * k + 1] = second_normals[k];
-    }
+    sins_kernel_normals(s->seed, first, SINS_NORMAL_BUFFER / 4, s->normals);
     s->buffer_start = 4 * first;
 }
 
