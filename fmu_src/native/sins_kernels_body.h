@@ -291,7 +291,8 @@ static void SINS_KERNEL(box_muller)(unsigned count, const uint64_t *restrict rad
     /* two output arrays: GCC 12 does not vectorise this loop with interleaved stores */
     unsigned i;
     for (i = 0; i < count; ++i) {
-        const double r = sqrt(-2.0 * SINS_KERNEL(log_uniform)(SINS_KERNEL(uniform)(radius_words[i])));
+        const double log_u = SINS_KERNEL(log_uniform)(SINS_KERNEL(uniform)(radius_words[i]));
+        const double r = sqrt(-2.0 * log_u);
         double c, s;
         SINS_KERNEL(sincos_turns)(SINS_KERNEL(uniform)(angle_words[i]), &c, &s);
         first[i] = r * c;

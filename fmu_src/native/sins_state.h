@@ -25,9 +25,10 @@
  *   472     8n    z, the model states (sins_model.h order)
  *   472+8n  8n^2  origin P0 of the running block (P itself when none runs), row-major;
  *                 with the three fields above it fixes every later P (sins_covariance.h)
- * A blob is rejected (nothing changes) when its magic, version, size or phase is wrong, a value
- * is not finite, the block fields are inconsistent, its parameters are invalid while it holds a run, or n does not match the
- * model its parameters define. Restoring executes nothing from the bytes. */
+ * A blob is rejected (nothing changes) when its magic, version, size or phase is wrong, a
+ * value is not finite, the block fields are inconsistent, its parameters are invalid while
+ * it holds a run, or n does not match the model its parameters define. Restoring executes
+ * nothing from the bytes. */
 #ifndef SINS_STATE_H
 #define SINS_STATE_H
 
