@@ -74,6 +74,21 @@ def _clean_env(tmp: Path, **extra: str) -> dict[str, str]:
     return env
 
 
+def _report(python: Path, script: Path, args: list[str], tmp: Path) -> Any:
+    """Run ``script`` isolated (-I, clean environment, in tmp); the JSON of its RESULT line."""
+    proc = subprocess.run(
+        [str(python), "-I", str(script), *args],
+        capture_output=True,
+        text=True,
+        timeout=120,
+        env=_clean_env(tmp),
+        cwd=tmp,
+    )
+    assert proc.returncode == 0, f"{proc.returncode}\n{proc.stdout}\n{proc.stderr}"
+    (line,) = [x for x in proc.stdout.splitlines() if x.startswith("RESULT ")]
+    return json.loads(line[len("RESULT ") :])
+
+
 # -- a separate virtualenv with only fmpy and numpy ---------------------------------------
 
 PORTABLE_SCRIPT = r'''
@@ -139,17 +154,7 @@ def test_fmu_runs_in_a_venv_with_only_fmpy_and_numpy(
     script.write_text(PORTABLE_SCRIPT, encoding="utf-8")
     tmp = tmp_path / "tmp"
     tmp.mkdir()
-    proc = subprocess.run(
-        [str(portable_python), "-I", str(script), str(fmu_path), *SIGMA_NAMES],
-        capture_output=True,
-        text=True,
-        timeout=120,
-        env=_clean_env(tmp),
-        cwd=tmp,
-    )
-    assert proc.returncode == 0, f"{proc.returncode}\n{proc.stdout}\n{proc.stderr}"
-    (line,) = [x for x in proc.stdout.splitlines() if x.startswith("RESULT ")]
-    report = json.loads(line[len("RESULT ") :])
+    report = _report(portable_python, script, [str(fmu_path), *SIGMA_NAMES], tmp)
     # isolation: nothing of this repository (nor pythonfmu, nor scipy) is importable there
     assert Path(report["prefix"]).resolve() == portable_python.parent.parent.resolve()
     assert report["found"] == {"sinsfmu": False, "pythonfmu": False, "scipy": False}
@@ -207,17 +212,7 @@ def test_fmu_code_imports_no_hashlib_scipy_or_numpy_random(fmu_path: Path, tmp_p
     script = tmp_path / "runtime_imports.py"
     script.write_text(RUNTIME_IMPORTS_SCRIPT, encoding="utf-8")
     vrs = [VARIABLES.index(BY_NAME[n]) for n in SIGMA_NAMES]
-    proc = subprocess.run(
-        [sys.executable, "-I", str(script), str(resources), *map(str, vrs)],
-        capture_output=True,
-        text=True,
-        timeout=120,
-        env=_clean_env(tmp_path),
-        cwd=tmp_path,
-    )
-    assert proc.returncode == 0, f"{proc.returncode}\n{proc.stdout}\n{proc.stderr}"
-    (line,) = [x for x in proc.stdout.splitlines() if x.startswith("RESULT ")]
-    report = json.loads(line[len("RESULT ") :])
+    report = _report(Path(sys.executable), script, [str(resources), *map(str, vrs)], tmp_path)
     assert not any(report["before"].values()), report["before"]  # the probe is meaningful
     assert report["after"] == dict.fromkeys(FORBIDDEN_MODULES, False), report["after"]
     # the bundled copies ran, not the installed sinsfmu / pythonfmu

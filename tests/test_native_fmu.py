@@ -382,6 +382,16 @@ def test_fixed_parameter_cannot_change_after_initialisation(native_fmi2_path: Pa
 
 
 # -- FMU state ------------------------------------------------------------------------------
+def _continued_elsewhere(fmi2_fmu: Path, blob: bytes, steps: list[float]) -> np.ndarray:
+    """The run a fresh FMI 2.0 instance (default parameters) continues from ``blob``."""
+    with Instance(fmi2_fmu) as other:
+        other.initialise()
+        restored = other.slave.deSerializeFMUstate(blob)
+        other.slave.setFMUstate(restored)
+        other.slave.freeFMUstate(restored)
+        return other.run(steps)
+
+
 def test_get_set_state_restores_the_run_exactly(native_fmi2_path: Path) -> None:
     # changing step sizes, then a repeated one: the state is taken inside a covariance block
     steps = [0.5, 0.01, 2.0] * 4 + [0.01] * 100
@@ -396,13 +406,7 @@ def test_get_set_state_restores_the_run_exactly(native_fmi2_path: Path) -> None:
         inst.slave.freeFMUstate(state)
     np.testing.assert_array_equal(again, first)
     # a fresh instance with other (default) parameters takes the whole state over
-    with Instance(native_fmi2_path) as other:
-        other.initialise()
-        restored = other.slave.deSerializeFMUstate(blob)
-        other.slave.setFMUstate(restored)
-        other.slave.freeFMUstate(restored)
-        moved = other.run(steps)
-    np.testing.assert_array_equal(moved, first)
+    np.testing.assert_array_equal(_continued_elsewhere(native_fmi2_path, blob, steps), first)
     assert bytes(blob[:16]) == b"SinsErrorsNative"
     assert int.from_bytes(bytes(blob[16:20]), "little") == 2  # layout version
     offset = int.from_bytes(bytes(blob[464:472]), "little")
@@ -812,13 +816,7 @@ def test_fmi3_state_restores_and_is_the_fmi2_byte_format(
     np.testing.assert_array_equal(again, first)
     assert any("rejected state" in m for m in inst.messages)
     # the FMI 2.0 FMU continues the same run from the FMI 3.0 bytes
-    with Instance(native_fmi2_path) as other:
-        other.initialise()
-        restored = other.slave.deSerializeFMUstate(blob)
-        other.slave.setFMUstate(restored)
-        other.slave.freeFMUstate(restored)
-        moved = other.run(steps)
-    np.testing.assert_array_equal(moved, first)
+    np.testing.assert_array_equal(_continued_elsewhere(native_fmi2_path, blob, steps), first)
 
 
 def test_fmi3_compiles_from_its_build_description(native_fmi3_path: Path, tmp_path: Path) -> None:
