@@ -206,6 +206,12 @@ def _fmu_path(dest: Path | str | None, name: str) -> Path:
     return fmu
 
 
+def _fmu_binary(sources: tuple[str, ...], tmp: Path) -> Path:
+    """The FMU's shared library from ``sources`` (names in NATIVE_DIR), built in ``tmp``."""
+    library = tmp / f"{MODEL_IDENTIFIER}.so"
+    return compile_shared([NATIVE_DIR / s for s in sources], library, [NATIVE_DIR, fmi_headers()])
+
+
 def build_fmi2_fmu(
     dest: Path | str | None = None, *, check: bool = True, update_contract: bool = False
 ) -> Path:
@@ -223,11 +229,7 @@ def build_fmi2_fmu(
     """
     fmu = _fmu_path(dest, FMI2_FMU_NAME)
     with tempfile.TemporaryDirectory(prefix="sinsfmu_native_") as tmp:
-        binary = compile_shared(
-            [NATIVE_DIR / s for s in FMI2_SOURCES],
-            Path(tmp) / f"{MODEL_IDENTIFIER}.so",
-            [NATIVE_DIR, fmi_headers()],
-        )
+        binary = _fmu_binary(FMI2_SOURCES, Path(tmp))
         description = fmi2_model_description(fmi2_guid(), _now())
         _pack(fmu, description, binary, PLATFORM, (*FMI2_SOURCES, *HEADERS))
     _check(fmu, FMI2_CONTRACT, check, update_contract)
@@ -241,11 +243,7 @@ def build_fmi3_fmu(
     :func:`build_fmi2_fmu`; contract ``modelDescription/SinsErrors-fmi3.xml``)."""
     fmu = _fmu_path(dest, FMI3_FMU_NAME)
     with tempfile.TemporaryDirectory(prefix="sinsfmu_native_") as tmp:
-        binary = compile_shared(
-            [NATIVE_DIR / s for s in FMI3_SOURCES],
-            Path(tmp) / f"{MODEL_IDENTIFIER}.so",
-            [NATIVE_DIR, fmi_headers()],
-        )
+        binary = _fmu_binary(FMI3_SOURCES, Path(tmp))
         description = to_text(build_model_description_fmi3(fmi3_token(), _now()))
         build_description = to_text(build_description_fmi3(FMI3_SOURCES))
         _pack(
