@@ -40,6 +40,7 @@ static const double C1 = 4.16666666666666019037e-02, C2 = -1.3888888888874109574
 #define SINS_SIGMA_ROWS 3   /* 3 x 8 accumulators + 4 of the 32 registers */
 #define SINS_SIGMA_GROUPS 8
 #define SINS_IN_REGISTER(x) __asm__("" : "+v"(x))
+#define SINS_CONVERTS_INT64 1 /* AVX-512DQ vcvtqq2pd */
 #include "sins_kernels_body.h"
 #pragma GCC pop_options
 
@@ -51,6 +52,7 @@ static const double C1 = 4.16666666666666019037e-02, C2 = -1.3888888888874109574
 #define SINS_SIGMA_ROWS 2   /* 2 x 4 accumulators + 3 of the 16 registers (3 rows spill) */
 #define SINS_SIGMA_GROUPS 4
 #define SINS_IN_REGISTER(x) __asm__("" : "+x"(x))
+#define SINS_CONVERTS_INT64 0
 #include "sins_kernels_body.h"
 #pragma GCC pop_options
 #else
@@ -71,6 +73,7 @@ static const double C1 = 4.16666666666666019037e-02, C2 = -1.3888888888874109574
 #else
 #define SINS_IN_REGISTER(x) ((void)0)
 #endif
+#define SINS_CONVERTS_INT64 0
 #include "sins_kernels_body.h"
 
 static int forced_isa = -1;

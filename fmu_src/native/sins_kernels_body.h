@@ -178,23 +178,32 @@ static void SINS_KERNEL(block_sigmas)(int n, int m, const double *restrict w,
 
 /* -- Box-Muller ---------------------------------------------------------------------------- */
 
-/* The double of an integer v < 2^52, exactly, from its bits (no integer conversion, which
- * AVX2 lacks for 64-bit lanes). */
+/* The double of an integer v < 2^52, exactly: one instruction where the set converts 64-bit
+ * lanes (SINS_CONVERTS_INT64), else from its bits (AVX2 and SSE2 lack that conversion). */
 static inline double SINS_KERNEL(small_integer)(uint64_t v)
 {
+#if SINS_CONVERTS_INT64
+    return (double)(int64_t)v;
+#else
     const uint64_t bits = 0x4330000000000000ULL | v; /* 2^52 + v */
     double d;
     memcpy(&d, &bits, sizeof d);
     return d - TWO_52;
+#endif
 }
 
-/* u = ((w >> 11) + 1) 2^-53 exactly: the 53-bit integer in two exact halves. */
+/* u = ((w >> 11) + 1) 2^-53 exactly: the 53-bit integer in two exact halves, or in one
+ * conversion where the set has it. */
 static inline double SINS_KERNEL(uniform)(uint64_t w)
 {
     const uint64_t m = (w >> 11) + 1; /* 1 .. 2^53 */
+#if SINS_CONVERTS_INT64
+    return (double)(int64_t)m * TWO_M53;
+#else
     return (SINS_KERNEL(small_integer)(m >> 26) * 67108864.0 +
             SINS_KERNEL(small_integer)(m & 0x3FFFFFFULL)) *
            TWO_M53;
+#endif
 }
 
 /* log u for u in [2^-53, 1]: u = 2^k (1 + f) with 1 + f in [sqrt(1/2), sqrt(2)), exactly,
@@ -202,17 +211,16 @@ static inline double SINS_KERNEL(uniform)(uint64_t w)
  * s = f / (2 + f). */
 static inline double SINS_KERNEL(log_uniform)(double u)
 {
-    uint64_t bits, mantissa;
+    uint64_t bits, mantissa, big;
     double x, k, f, s, z, w, t1, t2, hfsq;
-    int big;
     memcpy(&bits, &u, sizeof bits);
-    /* integer selections only: GCC keeps a selected floating-point operation conditional
-     * (it might trap), and then does not vectorise for AVX2 and SSE2 */
+    /* integer arithmetic only, no selections: GCC keeps a selected floating-point operation
+     * conditional (it might trap), and then does not vectorise for AVX2 and SSE2 */
     mantissa = bits & 0x000FFFFFFFFFFFFFULL;
-    big = mantissa > 0x6A09E667F3BCDULL; /* the mantissa above sqrt(2)'s */
-    mantissa |= big ? 0x3FE0000000000000ULL : 0x3FF0000000000000ULL;
+    big = (0x6A09E667F3BCDULL - mantissa) >> 63; /* 1 for a mantissa above sqrt(2)'s */
+    mantissa |= 0x3FF0000000000000ULL - (big << 52);
     memcpy(&x, &mantissa, sizeof x); /* u / 2^k, in [sqrt(1/2), sqrt(2)) */
-    k = SINS_KERNEL(small_integer)((bits >> 52) + (uint64_t)big) - 1023.0;
+    k = SINS_KERNEL(small_integer)((bits >> 52) + big) - 1023.0;
     f = x - 1.0; /* exact */
     s = f / (2.0 + f);
     z = s * s;
@@ -227,20 +235,26 @@ static inline double SINS_KERNEL(log_uniform)(double u)
  * |t| <= 1/8, exactly; fdlibm's kernels at x = 2 pi t; then the quarter turns. */
 static inline void SINS_KERNEL(sincos_turns)(double u, double *cosine, double *sine)
 {
-    const double q = (4.0 * u + TWO_52) - TWO_52; /* round(4 u), 0 .. 4 */
-    const double t = u - 0.25 * q;                 /* exact */
+    const double shifted = 4.0 * u + TWO_52; /* 2^52 + round(4 u): q in its low bits */
+    const double q = shifted - TWO_52;       /* 0 .. 4 */
+    const double t = u - 0.25 * q;           /* exact */
     const double x = TAU * t, z = x * x, w = z * z;
     const double rs = S2 + z * (S3 + z * S4) + z * w * (S5 + z * S6);
     const double sin_x = x + z * x * (S1 + z * rs);
     const double rc = z * (C1 + z * (C2 + z * C3)) + w * w * (C4 + z * (C5 + z * C6));
     const double hz = 0.5 * z, one_minus_hz = 1.0 - hz;
     const double cos_x = one_minus_hz + (((1.0 - one_minus_hz) - hz) + z * rc);
-    /* quarter turns 0 .. 4 (4 is 0); | rather than ||, so no branches */
-    const int odd = (q == 1.0) | (q == 3.0);
-    const int negative_cosine = (q == 1.0) | (q == 2.0), negative_sine = (q == 2.0) | (q == 3.0);
-    const double c = odd ? sin_x : cos_x, s = odd ? cos_x : sin_x;
-    *cosine = negative_cosine ? -c : c;
-    *sine = negative_sine ? -s : s;
+    /* the quarter turns 0 .. 4 (4 is 0) on the bits, without branches or comparisons: an
+     * odd q swaps cos and sin, bit 1 of q + 1 negates the cosine, bit 1 of q the sine */
+    uint64_t quarter, sin_bits, cos_bits, odd, c, s;
+    memcpy(&quarter, &shifted, sizeof quarter);
+    memcpy(&sin_bits, &sin_x, sizeof sin_bits);
+    memcpy(&cos_bits, &cos_x, sizeof cos_bits);
+    odd = 0 - (quarter & 1); /* all ones for an odd q */
+    c = ((sin_bits & odd) | (cos_bits & ~odd)) ^ (((quarter + 1) & 2) << 62);
+    s = ((cos_bits & odd) | (sin_bits & ~odd)) ^ ((quarter & 2) << 62);
+    memcpy(cosine, &c, sizeof c);
+    memcpy(sine, &s, sizeof s);
 }
 
 /* -- Philox4x64-10 -------------------------------------------------------------------------- */
@@ -306,17 +320,14 @@ static void SINS_KERNEL(normals)(uint64_t seed, uint64_t first_block, unsigned b
     uint64_t radius[2 * SINS_NORMAL_BLOCKS], angle[2 * SINS_NORMAL_BLOCKS];
     double first[2 * SINS_NORMAL_BLOCKS], second[2 * SINS_NORMAL_BLOCKS];
     unsigned b, k;
-    for (b = 0; b < blocks; b += 2) { /* block b: pairs (w0, w1), (w2, w3) */
-        uint64_t c[2][4] = {{0}};
+    for (b = 0; b < blocks; ++b) { /* block b: pairs (w0, w1), (w2, w3) */
+        uint64_t c[1][4] = {{0}};
         c[0][0] = first_block + b + 1; /* numpy's counter runs one ahead */
-        c[1][0] = first_block + b + 2;
-        SINS_KERNEL(philox)(c, 2, seed, 0);
-        for (k = 0; k < 2; ++k) {
-            radius[2 * (b + k)] = c[k][0];
-            angle[2 * (b + k)] = c[k][1];
-            radius[2 * (b + k) + 1] = c[k][2];
-            angle[2 * (b + k) + 1] = c[k][3];
-        }
+        SINS_KERNEL(philox)(c, 1, seed, 0);
+        radius[2 * b] = c[0][0];
+        angle[2 * b] = c[0][1];
+        radius[2 * b + 1] = c[0][2];
+        angle[2 * b + 1] = c[0][3];
     }
     SINS_KERNEL(box_muller)(2 * blocks, radius, angle, first, second);
     for (k = 0; k < 2 * blocks; ++k) { /* pair k's normals are the stream's 2k and 2k + 1 */
@@ -335,3 +346,4 @@ static void SINS_KERNEL(normals)(uint64_t seed, uint64_t first_block, unsigned b
 #undef SINS_SIGMA_ROWS
 #undef SINS_SIGMA_GROUPS
 #undef SINS_IN_REGISTER
+#undef SINS_CONVERTS_INT64
