@@ -184,11 +184,8 @@ void sins_stepper_outputs(const SinsStepper *s, double out[SINS_N_OUTPUTS])
         out[SINS_OUT_GYRO_X + k] = total[k] + s->u[k];
     }
     out[SINS_OUT_HORIZONTAL] = hypot(out[SINS_OUT_POS_N], out[SINS_OUT_POS_E]);
-    {
-        const double *sigma = sins_covariance_sigma(&s->covariance);
-        for (i = 0; i < s->covariance.m; ++i) {
-            out[s->sigma_output[i]] = sigma[i];
-        }
+    for (i = 0; i < s->covariance.m; ++i) {
+        out[s->sigma_output[i]] = sins_covariance_sigma(&s->covariance, i);
     }
 }
 

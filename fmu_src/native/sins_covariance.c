@@ -71,7 +71,7 @@ static void sandwich(int n, const double *a, const SinsPattern *pa, const double
     }
 }
 
-/* The 1-sigma of the block's steps from its origin p0 into sigma_stack[j][r]: the quadratic
+/* The 1-sigma of the block's steps from its origin p0 into sigma_stack[r][j]: the quadratic
  * forms a p0 a^T of the rows a = A_j[r] in the merged coordinates, with weights p0 on the
  * diagonal and 2 p0 above it. */
 static void block_sigmas(int n, int m, const double *p0, const SinsBlockOperators *ops,
@@ -98,7 +98,7 @@ static void block_sigmas(int n, int m, const double *p0, const SinsBlockOperator
         }
     }
     sins_kernel_block_sigmas(groups, m, merged, dense, dense_count, diagonal, diagonal_count,
-                             ops->a_rows, ops->q_diag, sigma_stack, SINS_N_ERROR);
+                             ops->a_rows, ops->q_diag, sigma_stack);
 }
 
 /* A_j, Q_j for j = 1 .. last into a, q: A_1 = Phi, Q_1 = Qd, A_j+1 = Phi A_j,
@@ -274,9 +274,9 @@ void sins_covariance_reset(SinsCovariance *c, const double *p0)
     refresh_base_sigma(c);
 }
 
-const double *sins_covariance_sigma(const SinsCovariance *c)
+double sins_covariance_sigma(const SinsCovariance *c, int r)
 {
-    return c->offset ? c->sigma_stack + (c->offset - 1) * SINS_N_ERROR : c->sigma_base;
+    return c->offset ? c->sigma_stack[r * SINS_BLOCK + c->offset - 1] : c->sigma_base[r];
 }
 
 /* P at offset steps into the block of the operators in slot (offset >= 1) into out (not

@@ -67,7 +67,7 @@ typedef struct {
     int next_slot;              /* slot the next new step size takes */
     unsigned long builds;       /* block operators computed (for tests of the cache) */
     SinsBlockOperators ops[SINS_BLOCK_CACHE];
-    double sigma_stack[SINS_BLOCK * SINS_N_ERROR]; /* [j - 1][r] of the running block */
+    double sigma_stack[SINS_N_ERROR * SINS_BLOCK]; /* [r][j - 1] of the running block */
     double sigma_base[SINS_N_ERROR];               /* of the base itself */
     double work[6][SINS_MAX_STATES * SINS_PADDED]; /* scratch */
 } SinsCovariance;
@@ -81,8 +81,8 @@ void sins_covariance_reset(SinsCovariance *c, const double *p0);
 /* Advance by one step of d->step with d's Phi and Qd. */
 void sins_covariance_step(SinsCovariance *c, const SinsDiscretisation *d);
 
-/* The 1-sigma of the m rows now (in the order of rows). */
-const double *sins_covariance_sigma(const SinsCovariance *c);
+/* The 1-sigma of row rows[r] now (r < m). */
+double sins_covariance_sigma(const SinsCovariance *c, int r);
 
 /* The current P into out (n x n; out must not be c->work). */
 void sins_covariance_matrix(SinsCovariance *c, double *out);

@@ -141,10 +141,10 @@ void sins_kernel_sparse_rows(int n, const double *a, const int *start, const int
 
 void sins_kernel_block_sigmas(int n, int m, const double *w, const int *dense, int dense_count,
                               const int *diagonal, int diagonal_count, const double *a_rows,
-                              const double *q_diag, double *out, int sigma_stride)
+                              const double *q_diag, double *out)
 {
-    DISPATCH(block_sigmas, (n, m, w, dense, dense_count, diagonal, diagonal_count, a_rows,
-                            q_diag, out, sigma_stride))
+    DISPATCH(block_sigmas,
+             (n, m, w, dense, dense_count, diagonal, diagonal_count, a_rows, q_diag, out))
 }
 
 void sins_kernel_normals(uint64_t seed, uint64_t first_block, unsigned blocks, double *out)
@@ -154,10 +154,10 @@ void sins_kernel_normals(uint64_t seed, uint64_t first_block, unsigned blocks, d
 
 void sins_philox4x64_10(const uint64_t ctr[4], const uint64_t key[2], uint64_t out[4])
 {
-    uint64_t c[1][4];
-    memcpy(c[0], ctr, sizeof c[0]);
-    baseline_philox(c, 1, key[0], key[1]);
-    memcpy(out, c[0], sizeof c[0]);
+    uint64_t c[4];
+    memcpy(c, ctr, sizeof c);
+    baseline_philox(c, key[0], key[1]);
+    memcpy(out, c, sizeof c);
 }
 
 double sins_kernel_log_u53(uint64_t m)

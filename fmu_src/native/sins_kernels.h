@@ -56,10 +56,11 @@ void sins_kernel_sparse_rows(int n, const double *a, const int *start, const int
  * entry c), for the n x n upper triangle w (row-major, stride n; zeros below the diagonal):
  * over the full rows dense[0 .. dense_count-1] (ascending) and the diagonal-only rows
  * diagonal[0 .. diagonal_count-1], which together cover every row with a nonzero.
- * Writes out[j sigma_stride + r] = sqrt(|variance|). */
+ * Writes out[r SINS_BLOCK + j] = sqrt(|variance|) (a row's steps together, so that the
+ * square roots are vector ones). */
 void sins_kernel_block_sigmas(int n, int m, const double *w, const int *dense, int dense_count,
                               const int *diagonal, int diagonal_count, const double *a_rows,
-                              const double *q_diag, double *out, int sigma_stride);
+                              const double *q_diag, double *out);
 
 #define SINS_NORMAL_BLOCKS 16 /* Philox blocks per sins_kernel_normals call, at most */
 

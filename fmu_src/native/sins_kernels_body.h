@@ -109,8 +109,7 @@ static void SINS_KERNEL(block_sigmas)(int n, int m, const double *restrict w,
                                       const int *restrict dense, int dense_count,
                                       const int *restrict diagonal, int diagonal_count,
                                       const double *restrict a_rows,
-                                      const double *restrict q_diag, double *restrict out,
-                                      int sigma_stride)
+                                      const double *restrict q_diag, double *restrict out)
 {
     /* SINS_SIGMA_ROWS dense rows at a time share each loaded a_k; a chunk of steps is
      * SINS_SIGMA_GROUPS vectors */
@@ -170,7 +169,7 @@ static void SINS_KERNEL(block_sigmas)(int n, int m, const double *restrict w,
             memcpy(variance, v, sizeof variance);
             for (l = 0; l < CHUNK; ++l) {
                 /* a variance >= 0 up to rounding; fabs keeps a rounding residue from a NaN */
-                out[(j0 + l) * sigma_stride + r] = sqrt(fabs(variance[l]));
+                out[r * SINS_BLOCK + j0 + l] = sqrt(fabs(variance[l]));
             }
         }
     }
@@ -278,21 +277,19 @@ static inline void SINS_KERNEL(mulhilo)(uint64_t a, uint64_t b, uint64_t *hi, ui
 #endif
 }
 
-/* The ten rounds on count (1 or 2) counters c[k] in place, key (k0, k1), round by round:
- * one block's rounds wait on each other's multiplications, two keep the multiplier busy. */
-static inline void SINS_KERNEL(philox)(uint64_t c[][4], int count, uint64_t k0, uint64_t k1)
+/* The ten rounds on the counter c in place, key (k0, k1); consecutive blocks are
+ * independent, so the processor overlaps their rounds. */
+static inline void SINS_KERNEL(philox)(uint64_t c[4], uint64_t k0, uint64_t k1)
 {
-    int round, k;
+    int round;
     for (round = 0; round < 10; ++round) {
-        for (k = 0; k < count; ++k) {
-            uint64_t hi0, lo0, hi1, lo1;
-            SINS_KERNEL(mulhilo)(PHILOX_M0, c[k][0], &hi0, &lo0);
-            SINS_KERNEL(mulhilo)(PHILOX_M1, c[k][2], &hi1, &lo1);
-            c[k][0] = hi1 ^ c[k][1] ^ k0;
-            c[k][1] = lo1;
-            c[k][2] = hi0 ^ c[k][3] ^ k1;
-            c[k][3] = lo0;
-        }
+        uint64_t hi0, lo0, hi1, lo1;
+        SINS_KERNEL(mulhilo)(PHILOX_M0, c[0], &hi0, &lo0);
+        SINS_KERNEL(mulhilo)(PHILOX_M1, c[2], &hi1, &lo1);
+        c[0] = hi1 ^ c[1] ^ k0;
+        c[1] = lo1;
+        c[2] = hi0 ^ c[3] ^ k1;
+        c[3] = lo0;
         k0 += PHILOX_W0;
         k1 += PHILOX_W1;
     }
@@ -321,13 +318,13 @@ static void SINS_KERNEL(normals)(uint64_t seed, uint64_t first_block, unsigned b
     double first[2 * SINS_NORMAL_BLOCKS], second[2 * SINS_NORMAL_BLOCKS];
     unsigned b, k;
     for (b = 0; b < blocks; ++b) { /* block b: pairs (w0, w1), (w2, w3) */
-        uint64_t c[1][4] = {{0}};
-        c[0][0] = first_block + b + 1; /* numpy's counter runs one ahead */
-        SINS_KERNEL(philox)(c, 1, seed, 0);
-        radius[2 * b] = c[0][0];
-        angle[2 * b] = c[0][1];
-        radius[2 * b + 1] = c[0][2];
-        angle[2 * b + 1] = c[0][3];
+        uint64_t c[4] = {0};
+        c[0] = first_block + b + 1; /* numpy's counter runs one ahead */
+        SINS_KERNEL(philox)(c, seed, 0);
+        radius[2 * b] = c[0];
+        angle[2 * b] = c[1];
+        radius[2 * b + 1] = c[2];
+        angle[2 * b + 1] = c[3];
     }
     SINS_KERNEL(box_muller)(2 * blocks, radius, angle, first, second);
     for (k = 0; k < 2 * blocks; ++k) { /* pair k's normals are the stream's 2k and 2k + 1 */
