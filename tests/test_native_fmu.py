@@ -408,17 +408,17 @@ def test_get_set_state_restores_the_run_exactly(native_fmi2_path: Path) -> None:
     # a fresh instance with other (default) parameters takes the whole state over
     np.testing.assert_array_equal(_continued_elsewhere(native_fmi2_path, blob, steps), first)
     assert bytes(blob[:16]) == b"SinsErrorsNative"
-    assert int.from_bytes(bytes(blob[16:20]), "little") == 2  # layout version
+    assert int.from_bytes(bytes(blob[16:20]), "little") == 3  # layout version
     offset = int.from_bytes(bytes(blob[464:472]), "little")
-    assert 0 < offset < 64  # inside a block (sins_covariance.h)
+    assert 0 < offset < 128  # inside a block (SINS_BLOCK, sins_kernels.h)
 
 
 @pytest.mark.parametrize(
     "corrupt",
     [
         lambda b: b"SinsErrors-FMUstate\n" + b[20:],  # the Python FMU's format
-        lambda b: b[:16] + (1).to_bytes(4, "little") + b[20:],  # an older version
-        lambda b: b[:464] + (65).to_bytes(8, "little") + b[472:],  # offset past the block
+        lambda b: b[:16] + (2).to_bytes(4, "little") + b[20:],  # an older version
+        lambda b: b[:464] + (129).to_bytes(8, "little") + b[472:],  # offset past the block
         lambda b: b[:448] + np.float64(0.0).tobytes() + b[456:],  # offset without a block
         lambda b: b[:24] + (9).to_bytes(4, "little") + b[28:],  # unknown life-cycle phase
         lambda b: b[:-8],  # truncated

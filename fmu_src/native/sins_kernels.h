@@ -18,7 +18,7 @@
 #include "sins_model.h"
 
 #define SINS_PADDED 32 /* >= SINS_MAX_STATES, a multiple of every vector width */
-#define SINS_BLOCK 64  /* steps per covariance block (sins_covariance.h) */
+#define SINS_BLOCK 128 /* steps per covariance block (sins_covariance.h) */
 
 #define SINS_ROW_GROUP 8                             /* rows of a column stored together */
 #define SINS_ROW_GROUPS (SINS_PADDED / SINS_ROW_GROUP) /* 4 */

@@ -1,11 +1,11 @@
 /* The complete state of one FMU instance and its serialized form (FMI get/set/serialize
  * FMU state).
  *
- * Serialized layout, version 2; all integers unsigned little-endian, all doubles IEEE 754
+ * Serialized layout, version 3 (2 had blocks of 64 steps); all integers unsigned little-endian, all doubles IEEE 754
  * binary64 little-endian:
  *   offset  size  field
  *   0       16    magic "SinsErrorsNative" (no terminator)
- *   16      4     version = 1
+ *   16      4     version = 3
  *   20      4     total size in bytes = 472 + 8 (n + n^2)
  *   24      4     phase: the life-cycle code of sins_instance.h, 1 .. 4
  *   28      4     n: number of model states, 0 when there is no run (not initialised or
@@ -21,7 +21,7 @@
  *                 accel x y z [m/s^2] (bias + noise input, as of the last doStep)
  *   448     8     step size of the running covariance block [s], 0 for none
  *   456     8     step size of the last step [s], 0 for none
- *   464     8     steps taken in the running block (uint64, 0 .. 64)
+ *   464     8     steps taken in the running block (uint64, 0 .. SINS_BLOCK = 128)
  *   472     8n    z, the model states (sins_model.h order)
  *   472+8n  8n^2  origin P0 of the running block (P itself when none runs), row-major;
  *                 with the three fields above it fixes every later P (sins_covariance.h)
@@ -38,7 +38,7 @@
 #include "sins_core.h"
 #include "sins_variables.h"
 
-#define SINS_STATE_VERSION 2u
+#define SINS_STATE_VERSION 3u
 #define SINS_STATE_HEADER 472u
 
 typedef struct {
