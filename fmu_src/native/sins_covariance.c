@@ -71,34 +71,49 @@ static void sandwich(int n, const double *a, const SinsPattern *pa, const double
     }
 }
 
-/* The 1-sigma of the block's steps from its origin p0 into sigma_stack[r][j]: the quadratic
- * forms a p0 a^T of the rows a = A_j[r] in the merged coordinates, with weights p0 on the
- * diagonal and 2 p0 above it. */
-static void block_sigmas(int n, int m, const double *p0, const SinsBlockOperators *ops,
-                         double *sigma_stack)
+/* The weights of the block's quadratic forms a p0 a^T of the rows a = A_j[r] in the merged
+ * coordinates: p0 on the diagonal and 2 p0 above it; and which rows are full or diagonal. */
+static void prepare_sigmas(SinsCovariance *c, const SinsBlockOperators *ops)
 {
-    const int groups = ops->groups;
-    int dense[MAXN], diagonal[MAXN], dense_count = 0, diagonal_count = 0, c, c2;
-    double merged[MAXN * MAXN];
+    const int n = c->n, groups = ops->groups;
+    double *merged = c->weights;
+    int k, k2;
     memset(merged, 0, (size_t)(groups * groups) * sizeof *merged);
-    for (c = 0; c < n; ++c) { /* P0 summed over the states of each coordinate */
-        for (c2 = c; c2 < n; ++c2) {
-            merged[ops->slot[c * n + c2]] += ops->factor[c * n + c2] * p0[c * P + c2];
+    for (k = 0; k < n; ++k) { /* P0 summed over the states of each coordinate */
+        for (k2 = k; k2 < n; ++k2) {
+            merged[ops->slot[k * n + k2]] += ops->factor[k * n + k2] * c->base[k * P + k2];
         }
     }
-    for (c = 0; c < groups; ++c) { /* merged holds both halves above the diagonal: 2 p0 */
+    c->dense_count = c->diagonal_count = 0;
+    for (k = 0; k < groups; ++k) { /* merged holds both halves above the diagonal: 2 p0 */
         int off_diagonal = 0;
-        for (c2 = c + 1; c2 < groups; ++c2) {
-            off_diagonal |= merged[c * groups + c2] != 0.0;
+        for (k2 = k + 1; k2 < groups; ++k2) {
+            off_diagonal |= merged[k * groups + k2] != 0.0;
         }
         if (off_diagonal) {
-            dense[dense_count++] = c;
-        } else if (merged[c * groups + c] != 0.0) {
-            diagonal[diagonal_count++] = c;
+            c->dense[c->dense_count++] = k;
+        } else if (merged[k * groups + k] != 0.0) {
+            c->diagonal[c->diagonal_count++] = k;
         }
     }
-    sins_kernel_block_sigmas(groups, m, merged, dense, dense_count, diagonal, diagonal_count,
-                             ops->a_rows, ops->q_diag, sigma_stack);
+    c->sigma_ready = 0;
+}
+
+/* The 1-sigma of the running block's steps up to the current one into sigma_stack, a chunk
+ * of SINS_SIGMA_CHUNK steps when the block enters it (a block cut short by another step
+ * size then computes no more than its chunk; the steps skipped on a restore never). */
+static void block_sigmas(SinsCovariance *c)
+{
+    const SinsBlockOperators *ops = &c->ops[c->block_slot];
+    int first;
+    if (c->offset <= c->sigma_ready) {
+        return;
+    }
+    first = (c->offset - 1) / SINS_SIGMA_CHUNK * SINS_SIGMA_CHUNK;
+    sins_kernel_block_sigmas(ops->groups, c->m, c->weights, c->dense, c->dense_count,
+                             c->diagonal, c->diagonal_count, ops->a_rows, ops->q_diag, first,
+                             SINS_SIGMA_CHUNK, c->sigma_stack);
+    c->sigma_ready = first + SINS_SIGMA_CHUNK;
 }
 
 /* A_j, Q_j for j = 1 .. last into a, q: A_1 = Phi, Q_1 = Qd, A_j+1 = Phi A_j,
@@ -296,10 +311,13 @@ static void block_matrix(SinsCovariance *c, int slot, int offset, double *out)
     }
 }
 
-static void start_block(SinsCovariance *c, int slot)
+/* A block from the base with the operators in slot, offset steps into it. */
+static void start_block(SinsCovariance *c, int slot, int offset)
 {
-    block_sigmas(c->n, c->m, c->base, &c->ops[slot], c->sigma_stack);
     c->block_slot = slot;
+    c->offset = offset;
+    prepare_sigmas(c, &c->ops[slot]);
+    block_sigmas(c);
 }
 
 /* The current P, padded, into out (not work[0 .. 4]). */
@@ -328,14 +346,14 @@ void sins_covariance_step(SinsCovariance *c, const SinsDiscretisation *d)
     const double h = d->step;
     if (c->offset > 0 && c->offset < SINS_BLOCK && h == c->ops[c->block_slot].step) {
         ++c->offset;
+        block_sigmas(c);
     } else if (h == c->last_step) {
         /* a block ends here only when it is used up, so its operators are those of h */
         if (c->offset) {
             block_matrix(c, c->block_slot, c->offset, c->work[5]);
             memcpy(c->base, c->work[5], (size_t)(c->n * P) * sizeof *c->base);
         }
-        start_block(c, operators(c, d));
-        c->offset = 1;
+        start_block(c, operators(c, d), 1);
     } else {
         static const SinsPattern empty;
         SinsPattern pphi = empty;
@@ -363,7 +381,6 @@ void sins_covariance_restore(SinsCovariance *c, const double *origin, int offset
     sins_covariance_reset(c, origin);
     c->last_step = last_step;
     if (offset > 0) {
-        start_block(c, operators(c, block));
-        c->offset = offset;
+        start_block(c, operators(c, block), offset);
     }
 }

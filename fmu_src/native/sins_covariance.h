@@ -1,5 +1,7 @@
 /* Covariance of one run, P+ = Phi P Phi^T + Qd, propagated a block of steps at a time: a
- * port of fmu_src/sinsfmu/covariance.py (same blocks, same restorable state).
+ * port of fmu_src/sinsfmu/covariance.py (the same algebra and restorable state; blocks of
+ * SINS_BLOCK = 128 steps where Python's are 64: of 64, 128 and 256, 128 gave the fastest
+ * 27-state step, benchmarks/native/bench_step.c).
  *
  * While the step size h repeats, P after j more steps is A_j P0 A_j^T + Q_j with
  * A_j = Phi^j and Q_j = sum_{i<j} Phi^i Qd Phi^iT (exact algebra). The outputs need only
@@ -27,8 +29,8 @@
 #include "sins_discretize.h"
 #include "sins_kernels.h"
 
-/* Step sizes whose block operators are kept (about 170 kB each): a master that rotates
- * through more repeated step sizes rebuilds them, about 0.15 ms each. */
+/* Step sizes whose block operators are kept (about 300 kB each): a master that rotates
+ * through more repeated step sizes rebuilds them, about 0.3 ms each. */
 #define SINS_BLOCK_CACHE 4
 
 /* Nonzeros of an n x n matrix by rows: columns col[start[i] .. start[i+1]-1] of row i. */
@@ -68,6 +70,10 @@ typedef struct {
     unsigned long builds;       /* block operators computed (for tests of the cache) */
     SinsBlockOperators ops[SINS_BLOCK_CACHE];
     double sigma_stack[SINS_N_ERROR * SINS_BLOCK]; /* [r][j - 1] of the running block */
+    int sigma_ready; /* its steps j - 1 < sigma_ready hold their sigma (from a chunk's start) */
+    /* the running block's quadratic forms (sins_kernel_block_sigmas's w, dense, diagonal) */
+    double weights[SINS_MAX_STATES * SINS_MAX_STATES];
+    int dense[SINS_MAX_STATES], diagonal[SINS_MAX_STATES], dense_count, diagonal_count;
     double sigma_base[SINS_N_ERROR];               /* of the base itself */
     double work[6][SINS_MAX_STATES * SINS_PADDED]; /* scratch */
 } SinsCovariance;

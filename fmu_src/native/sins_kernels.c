@@ -8,6 +8,7 @@
 #include "sins_philox.h"
 
 typedef char padded_rows_hold_the_states[SINS_PADDED >= SINS_MAX_STATES ? 1 : -1];
+typedef char blocks_are_whole_sigma_chunks[SINS_BLOCK % SINS_SIGMA_CHUNK == 0 ? 1 : -1];
 
 static const uint64_t PHILOX_M0 = 0xD2E7470EE14C6C93ULL, PHILOX_M1 = 0xCA5A826395121157ULL;
 static const uint64_t PHILOX_W0 = 0x9E3779B97F4A7C15ULL, PHILOX_W1 = 0xBB67AE8584CAA73BULL;
@@ -141,10 +142,10 @@ void sins_kernel_sparse_rows(int n, const double *a, const int *start, const int
 
 void sins_kernel_block_sigmas(int n, int m, const double *w, const int *dense, int dense_count,
                               const int *diagonal, int diagonal_count, const double *a_rows,
-                              const double *q_diag, double *out)
+                              const double *q_diag, int first, int steps, double *out)
 {
-    DISPATCH(block_sigmas,
-             (n, m, w, dense, dense_count, diagonal, diagonal_count, a_rows, q_diag, out))
+    DISPATCH(block_sigmas, (n, m, w, dense, dense_count, diagonal, diagonal_count, a_rows,
+                            q_diag, first, steps, out))
 }
 
 void sins_kernel_normals(uint64_t seed, uint64_t first_block, unsigned blocks, double *out)

@@ -50,7 +50,10 @@ void sins_kernel_sample(const SinsSampleColumns *m, int with_noise, const double
 void sins_kernel_sparse_rows(int n, const double *a, const int *start, const int *col,
                              const double *b, double *out);
 
-/* For each of m rows r and step j < SINS_BLOCK of a block, the quadratic form
+#define SINS_SIGMA_CHUNK 64 /* steps of a block_sigmas call: whole chunks of every set */
+
+/* For each of m rows r and step first <= j < first + steps of a block (first and steps
+ * multiples of SINS_SIGMA_CHUNK, first + steps <= SINS_BLOCK), the quadratic form
  * variance[r][j] = q_diag[r][j] + sum over c <= k of w[c][k] a_c a_k, with
  * a = a_rows + r SINS_MAX_STATES SINS_BLOCK and a_c its row c (the SINS_BLOCK steps of
  * entry c), for the n x n upper triangle w (row-major, stride n; zeros below the diagonal):
@@ -60,7 +63,7 @@ void sins_kernel_sparse_rows(int n, const double *a, const int *start, const int
  * square roots are vector ones). */
 void sins_kernel_block_sigmas(int n, int m, const double *w, const int *dense, int dense_count,
                               const int *diagonal, int diagonal_count, const double *a_rows,
-                              const double *q_diag, double *out);
+                              const double *q_diag, int first, int steps, double *out);
 
 #define SINS_NORMAL_BLOCKS 16 /* Philox blocks per sins_kernel_normals call, at most */
 

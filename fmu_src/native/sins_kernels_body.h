@@ -19,6 +19,8 @@ typedef double SINS_KERNEL(Lanes);
 #define LANES SINS_KERNEL(Lanes)
 #define LANE_WIDTH (SINS_LANE_BYTES / 8)
 #define ZERO ((LANES){0.0}) /* every lane zero (not memset: GCC makes that a slow rep stos) */
+typedef char SINS_KERNEL(sigma_chunks_are_whole)[SINS_SIGMA_CHUNK % (SINS_SIGMA_GROUPS *
+                                                                    LANE_WIDTH) == 0 ? 1 : -1];
 
 /* The columns of one class (rows groups first .. last) into acc; first and last are
  * constants where it is called, so acc stays in registers. */
@@ -109,7 +111,8 @@ static void SINS_KERNEL(block_sigmas)(int n, int m, const double *restrict w,
                                       const int *restrict dense, int dense_count,
                                       const int *restrict diagonal, int diagonal_count,
                                       const double *restrict a_rows,
-                                      const double *restrict q_diag, double *restrict out)
+                                      const double *restrict q_diag, int first, int steps,
+                                      double *restrict out)
 {
     /* SINS_SIGMA_ROWS dense rows at a time share each loaded a_k; a chunk of steps is
      * SINS_SIGMA_GROUPS vectors */
@@ -117,7 +120,7 @@ static void SINS_KERNEL(block_sigmas)(int n, int m, const double *restrict w,
     int r, j0, i, k, g, q, l;
     for (r = 0; r < m; ++r) {
         const double *a = a_rows + r * SINS_MAX_STATES * SINS_BLOCK;
-        for (j0 = 0; j0 < SINS_BLOCK; j0 += CHUNK) {
+        for (j0 = first; j0 < first + steps; j0 += CHUNK) {
             LANES v[G], diagonal_sum[G];
             double variance[CHUNK];
             memcpy(v, q_diag + r * SINS_BLOCK + j0, sizeof v);

@@ -1,8 +1,8 @@
 /* The complete state of one FMU instance and its serialized form (FMI get/set/serialize
  * FMU state).
  *
- * Serialized layout, version 3 (2 had blocks of 64 steps); all integers unsigned little-endian, all doubles IEEE 754
- * binary64 little-endian:
+ * Serialized layout, version 3 (version 2 had blocks of 64 steps); all integers unsigned
+ * little-endian, all doubles IEEE 754 binary64 little-endian:
  *   offset  size  field
  *   0       16    magic "SinsErrorsNative" (no terminator)
  *   16      4     version = 3
