@@ -254,7 +254,8 @@ def test_same_outputs_as_the_python_fmu_with_inputs_connected(
 
 
 def test_variable_step_sizes_match_the_python_fmu(fmu_path: Path, native_fmi2_path: Path) -> None:
-    steps = [0.01, 0.5, 3.0, 0.01, 9.0, 0.37, 0.5] * 3
+    # then a repeated step: blocks end (every 64 steps in Python, 128 in C) and continue
+    steps = [0.01, 0.5, 3.0, 0.01, 9.0, 0.37, 0.5] * 3 + [0.01] * 300
     paths = []
     for fmu in (fmu_path, native_fmi2_path):
         with Instance(fmu) as inst:

@@ -4,6 +4,8 @@
  *   kernel_check isas                      the instruction sets this CPU runs (ids)
  *   kernel_check run ISA all|defaults N    outputs of a run of N steps (every 7th step):
  *                                          0.01 s steps with 0.5 s and 0.37 s ones between
+ *                                          (runs of 250 and 48 of them: blocks that end,
+ *                                          and blocks and sigma chunks cut short)
  *   kernel_check normals ISA SEED POS N    N normals of the stream of SEED from POS
  *   kernel_check philox K0 K1 C0 C1 C2 C3  the four words of one Philox4x64-10 block
  *   kernel_check elementary M ...          log u, cos 2 pi u, sin 2 pi u for u = M 2^-53
@@ -42,7 +44,7 @@ static int run(const char *config, long steps)
     sins_stepper_init(&stepper, &p);
     for (k = 0; k < steps; ++k) {
         /* blocks of repeated steps, broken by other sizes (one-off steps, new blocks) */
-        const double h = k % 150 == 149 ? 0.5 : k % 150 == 100 ? 0.37 : 0.01;
+        const double h = k % 300 == 299 ? 0.5 : k % 300 == 250 ? 0.37 : 0.01;
         if (sins_stepper_step(&stepper, h) != 0) {
             return 1;
         }
