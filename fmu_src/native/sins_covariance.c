@@ -116,12 +116,10 @@ static void block_sigmas(SinsCovariance *c)
     c->sigma_ready = first + SINS_SIGMA_CHUNK;
 }
 
-/* A_j, Q_j for j = 1 .. last into a, q: A_1 = Phi, Q_1 = Qd, A_j+1 = Phi A_j,
- * Q_j+1 = Phi Q_j Phi^T + Qd. Calls record(j, a, q, context) after each j when given.
- * work holds 3 scratch matrices (stride MAXN P). */
+/* A_j, Q_j for j = last into a, q: A_1 = Phi, Q_1 = Qd, A_j+1 = Phi A_j,
+ * Q_j+1 = Phi Q_j Phi^T + Qd. work holds 3 scratch matrices (stride MAXN P). */
 static void powers(int n, const double *phi, const double *qd, int last, double *a, double *q,
-                   double *work, void (*record)(int, const double *, const double *, void *),
-                   void *context)
+                   double *work)
 {
     static const SinsPattern empty;
     SinsPattern pphi = empty;
@@ -130,13 +128,7 @@ static void powers(int n, const double *phi, const double *qd, int last, double 
     pattern_of(n, phi, &pphi);
     memcpy(a, phi, bytes);
     memcpy(q, qd, bytes);
-    for (j = 1;; ++j) {
-        if (record != NULL) {
-            record(j, a, q, context);
-        }
-        if (j == last) {
-            return;
-        }
+    for (j = 1; j < last; ++j) {
         sparse_multiply(n, phi, &pphi, a, work);
         memcpy(a, work, bytes);
         sandwich(n, phi, &pphi, q, qd, work, work + MAXN * P);
@@ -144,23 +136,71 @@ static void powers(int n, const double *phi, const double *qd, int last, double 
     }
 }
 
-typedef struct {
-    const SinsCovariance *c;
-    SinsBlockOperators *ops;
-} Recorder;
+typedef char block_is_a_power_of_two[(SINS_BLOCK & (SINS_BLOCK - 1)) == 0 ? 1 : -1];
 
-static void record_rows(int j, const double *a, const double *q, void *context)
+/* The block's rows of A_j and diagonals of Q_j, j = 1 .. SINS_BLOCK, into ops->a_rows and
+ * ops->q_diag, from the m rows alone: R_j, the rows of A_j, by R_j+1 = R_j Phi, and
+ * Q_j[row][row] as the sum of the quadratic forms R_i Qd R_i^T over i < j (R_0 the rows
+ * of I). A fraction of the work of the whole A_j and Q_j. */
+static void block_rows(SinsCovariance *c, SinsBlockOperators *ops)
 {
-    const Recorder *rec = context;
-    const SinsBlockOperators *ops = rec->ops;
-    int r, g;
-    for (r = 0; r < rec->c->m; ++r) {
-        const int row = rec->c->rows[r];
-        for (g = 0; g < ops->groups; ++g) {
-            rec->ops->a_rows[(r * MAXN + g) * SINS_BLOCK + (j - 1)] = a[row * P + ops->member[g]];
-        }
-        rec->ops->q_diag[r * SINS_BLOCK + (j - 1)] = q[row * P + row];
+    const int n = c->n, m = c->m;
+    double *rows = c->work[0], *next = c->work[1], *rows_qd = c->work[2], *swap;
+    double q[SINS_N_ERROR];
+    int start[SINS_N_ERROR + 1], col[SINS_N_ERROR * MAXN], r, k, j, g;
+    for (r = 0; r <= m; ++r) { /* every entry of the rows: they are dense */
+        start[r] = r * n;
     }
+    for (r = 0; r < m; ++r) {
+        for (k = 0; k < n; ++k) {
+            col[r * n + k] = k;
+        }
+        memcpy(rows + r * P, ops->phi + c->rows[r] * P, P * sizeof *rows);
+        q[r] = ops->qd[c->rows[r] * P + c->rows[r]];
+    }
+    for (j = 1;; ++j) {
+        for (r = 0; r < m; ++r) {
+            for (g = 0; g < ops->groups; ++g) {
+                ops->a_rows[(r * MAXN + g) * SINS_BLOCK + (j - 1)] = rows[r * P + ops->member[g]];
+            }
+            ops->q_diag[r * SINS_BLOCK + (j - 1)] = q[r];
+        }
+        if (j == SINS_BLOCK) {
+            return;
+        }
+        sins_kernel_sparse_rows(m, rows, start, col, ops->qd, rows_qd);
+        for (r = 0; r < m; ++r) {
+            double form = 0.0;
+            for (k = 0; k < n; ++k) {
+                form += rows_qd[r * P + k] * rows[r * P + k];
+            }
+            q[r] += form;
+        }
+        sins_kernel_sparse_rows(m, rows, start, col, ops->phi, next);
+        swap = rows;
+        rows = next;
+        next = swap;
+    }
+}
+
+/* A and Q of the whole block by doubling: A_2j = A_j A_j, Q_2j = A_j Q_j A_j^T + Q_j. */
+static void block_end(SinsCovariance *c, SinsBlockOperators *ops)
+{
+    static const SinsPattern empty;
+    const int n = c->n;
+    const size_t bytes = (size_t)(n * P) * sizeof *ops->a_end;
+    int j;
+    memcpy(ops->a_end, ops->phi, bytes);
+    memcpy(ops->q_end, ops->qd, bytes);
+    for (j = 1; j < SINS_BLOCK; j *= 2) {
+        SinsPattern pa = empty;
+        pattern_of(n, ops->a_end, &pa);
+        sandwich(n, ops->a_end, &pa, ops->q_end, ops->q_end, c->work[3], c->work[1]);
+        memcpy(ops->q_end, c->work[3], bytes);
+        sparse_multiply(n, ops->a_end, &pa, ops->a_end, c->work[0]);
+        memcpy(ops->a_end, c->work[0], bytes);
+    }
+    pattern_of(n, ops->a_end, &ops->a_end_pattern);
 }
 
 /* Whether state s can join the coordinate of state t (t < s, t its first state): neither
@@ -231,7 +271,6 @@ static void merge_states(const SinsCovariance *c, SinsBlockOperators *ops)
 static int operators(SinsCovariance *c, const SinsDiscretisation *d)
 {
     int slot;
-    Recorder rec;
     SinsBlockOperators *ops;
     for (slot = 0; slot < SINS_BLOCK_CACHE; ++slot) {
         if (c->ops[slot].step == d->step) {
@@ -246,11 +285,8 @@ static int operators(SinsCovariance *c, const SinsDiscretisation *d)
     to_padded(c->n, d->phi, ops->phi);
     to_padded(c->n, d->qd, ops->qd);
     merge_states(c, ops);
-    rec.c = c;
-    rec.ops = ops;
-    powers(c->n, ops->phi, ops->qd, SINS_BLOCK, ops->a_end, ops->q_end, c->work[0], record_rows,
-           &rec);
-    pattern_of(c->n, ops->a_end, &ops->a_end_pattern);
+    block_rows(c, ops);
+    block_end(c, ops);
     return slot;
 }
 
@@ -303,7 +339,7 @@ static void block_matrix(SinsCovariance *c, int slot, int offset, double *out)
     if (offset < SINS_BLOCK) {
         static const SinsPattern empty;
         SinsPattern pa = empty;
-        powers(n, ops->phi, ops->qd, offset, c->work[3], c->work[4], c->work[0], NULL, NULL);
+        powers(n, ops->phi, ops->qd, offset, c->work[3], c->work[4], c->work[0]);
         pattern_of(n, c->work[3], &pa);
         sandwich(n, c->work[3], &pa, c->base, c->work[4], out, c->work[0]);
     } else {

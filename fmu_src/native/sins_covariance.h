@@ -30,7 +30,7 @@
 #include "sins_kernels.h"
 
 /* Step sizes whose block operators are kept (about 300 kB each): a master that rotates
- * through more repeated step sizes rebuilds them, about 0.3 ms each. */
+ * through more repeated step sizes rebuilds them, about 0.2 ms each. */
 #define SINS_BLOCK_CACHE 4
 
 /* Nonzeros of an n x n matrix by rows: columns col[start[i] .. start[i+1]-1] of row i. */
