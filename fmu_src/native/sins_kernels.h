@@ -68,7 +68,7 @@ void sins_kernel_block_sigmas(int n, int m, const double *w, const int *dense, i
 #define SINS_NORMAL_BLOCKS 16 /* Philox blocks per sins_kernel_normals call, at most */
 
 /* The 4 x blocks normals of Philox blocks first_block .. first_block + blocks - 1 of the
- * stream of seed (blocks even, <= SINS_NORMAL_BLOCKS), in stream order into out: block b's
+ * stream of seed (blocks <= SINS_NORMAL_BLOCKS), in stream order into out: block b's
  * words (w0, w1, w2, w3) are the Box-Muller pairs (w0, w1) and (w2, w3) (sins_philox.h).
  * log, cos and sin are our own (the fdlibm kernels, whose polynomials are accurate to
  * < 1 ulp on the reduced ranges), because libm's scalar calls cost more than the rest of a
