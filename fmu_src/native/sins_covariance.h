@@ -1,7 +1,8 @@
 /* Covariance of one run, P+ = Phi P Phi^T + Qd, propagated a block of steps at a time: a
  * port of fmu_src/sinsfmu/covariance.py (the same algebra and restorable state; blocks of
  * SINS_BLOCK = 128 steps where Python's are 64: of 64, 128 and 256, 128 gave the fastest
- * 27-state step, benchmarks/native/bench_step.c).
+ * 27-state run of 18000 steps, operator build included, in benchmarks/native/bench_step.c;
+ * 256 is 2.5 % faster on much longer runs, with twice the memory).
  *
  * While the step size h repeats, P after j more steps is A_j P0 A_j^T + Q_j with
  * A_j = Phi^j and Q_j = sum_{i<j} Phi^i Qd Phi^iT (exact algebra). The outputs need only
