@@ -7,10 +7,12 @@
  * While the step size h repeats, P after j more steps is A_j P0 A_j^T + Q_j with
  * A_j = Phi^j and Q_j = sum_{i<j} Phi^i Qd Phi^iT (exact algebra). The outputs need only
  * the variances of the navigation errors, so a block of SINS_BLOCK steps needs, per row r
- * and step j, the quadratic form a P0 a^T of the row a = A_j[r]: computed for the whole
- * block at once, the steps of the block in the vector lanes, over the rows of P0 with an
- * off-diagonal entry in full and over the diagonal alone for the others (the sensor states
- * are mutually uncorrelated, so most of P0 is zero). States that the rows
+ * and step j, the quadratic form a P0 a^T of the row a = A_j[r]: computed for a chunk of
+ * SINS_SIGMA_CHUNK steps at once as the block reaches it, the steps in the vector lanes,
+ * over the rows of P0 with an off-diagonal entry in full and over the diagonal alone for
+ * the others (the sensor states are mutually uncorrelated, so most of P0 is zero). The
+ * block's rows of A_j and diagonals of Q_j are computed once per step size from those rows
+ * alone, and A, Q of the whole block by doubling. States that the rows
  * cannot tell apart share one coordinate: two states whose columns of Phi are equal outside
  * their own rows, with equal diagonal entries and no coupling between them (a turn-on bias
  * and the random walk of the same sensor axis), have equal entries in every A_j[r], so
