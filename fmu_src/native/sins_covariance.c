@@ -96,24 +96,19 @@ static void prepare_sigmas(SinsCovariance *c, const SinsBlockOperators *ops)
             c->diagonal[c->diagonal_count++] = k;
         }
     }
-    c->sigma_ready = 0;
 }
 
-/* The 1-sigma of the running block's steps up to the current one into sigma_stack, a chunk
- * of SINS_SIGMA_CHUNK steps when the block enters it (a block cut short by another step
- * size then computes no more than its chunk; the steps skipped on a restore never). */
+/* The 1-sigma of the running block's chunk of SINS_SIGMA_CHUNK steps that holds the current
+ * step into sigma_stack. Called when a block starts and when it enters a chunk, so a block
+ * cut short by another step size computes no more than its chunk, and the steps a restore
+ * skips are never computed. */
 static void block_sigmas(SinsCovariance *c)
 {
     const SinsBlockOperators *ops = &c->ops[c->block_slot];
-    int first;
-    if (c->offset <= c->sigma_ready) {
-        return;
-    }
-    first = (c->offset - 1) / SINS_SIGMA_CHUNK * SINS_SIGMA_CHUNK;
+    const int first = (c->offset - 1) / SINS_SIGMA_CHUNK * SINS_SIGMA_CHUNK;
     sins_kernel_block_sigmas(ops->groups, c->m, c->weights, c->dense, c->dense_count,
                              c->diagonal, c->diagonal_count, ops->a_rows, ops->q_diag, first,
                              SINS_SIGMA_CHUNK, c->sigma_stack);
-    c->sigma_ready = first + SINS_SIGMA_CHUNK;
 }
 
 /* A_j, Q_j for j = last into a, q: A_1 = Phi, Q_1 = Qd, A_j+1 = Phi A_j,
@@ -382,7 +377,9 @@ void sins_covariance_step(SinsCovariance *c, const SinsDiscretisation *d)
     const double h = d->step;
     if (c->offset > 0 && c->offset < SINS_BLOCK && h == c->ops[c->block_slot].step) {
         ++c->offset;
-        block_sigmas(c);
+        if ((c->offset - 1) % SINS_SIGMA_CHUNK == 0) {
+            block_sigmas(c);
+        }
     } else if (h == c->last_step) {
         /* a block ends here only when it is used up, so its operators are those of h */
         if (c->offset) {

@@ -72,8 +72,8 @@ typedef struct {
     int next_slot;              /* slot the next new step size takes */
     unsigned long builds;       /* block operators computed (for tests of the cache) */
     SinsBlockOperators ops[SINS_BLOCK_CACHE];
-    double sigma_stack[SINS_N_ERROR * SINS_BLOCK]; /* [r][j - 1] of the running block */
-    int sigma_ready; /* its steps j - 1 < sigma_ready hold their sigma (from a chunk's start) */
+    /* [r][j - 1] of the running block: at least the current step's chunk */
+    double sigma_stack[SINS_N_ERROR * SINS_BLOCK];
     /* the running block's quadratic forms (sins_kernel_block_sigmas's w, dense, diagonal) */
     double weights[SINS_MAX_STATES * SINS_MAX_STATES];
     int dense[SINS_MAX_STATES], diagonal[SINS_MAX_STATES], dense_count, diagonal_count;
