@@ -38,8 +38,6 @@ from sinsfmu.native_build import (
     FMI3_SOURCES,
     HEADERS,
     NATIVE_DIR,
-    build_fmi2_fmu,
-    build_fmi3_fmu,
     compile_shared,
     compiler,
     fmi2_guid,
@@ -110,18 +108,6 @@ def _input_signal() -> np.ndarray:
     signal["accel.bias_input.z"] = 1e-4 * np.cos(0.1 * t)
     signal["accel.noise_input.x"] = 2e-3 * np.sin(1.3 * t + 0.2)
     return signal
-
-
-@pytest.fixture(scope="session")
-def native_fmi2_path(tmp_path_factory: pytest.TempPathFactory) -> Path:
-    """A freshly built native SinsErrors-fmi2.fmu (checked against its committed contract)."""
-    return build_fmi2_fmu(tmp_path_factory.mktemp("native") / "SinsErrors-fmi2.fmu")
-
-
-@pytest.fixture(scope="session")
-def native_fmi3_path(tmp_path_factory: pytest.TempPathFactory) -> Path:
-    """A freshly built native SinsErrors-fmi3.fmu (checked against its committed contract)."""
-    return build_fmi3_fmu(tmp_path_factory.mktemp("native3") / "SinsErrors-fmi3.fmu")
 
 
 @pytest.fixture(params=["fmi2", "fmi3"])
