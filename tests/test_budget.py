@@ -1,4 +1,4 @@
-"""Closed forms of the paper (eqs. 1-12): the worked example and numerical accuracy."""
+"""Closed forms of the paper (eqs. 1-12): its printed worked example and our accuracy."""
 
 from __future__ import annotations
 
@@ -15,24 +15,57 @@ ARW = PRESETS["paper-mems"].values["gyro.arw"]
 VRW = PRESETS["paper-mems"].values["accel.vrw"]
 
 
-def test_paper_example_exact_forms() -> None:
-    gyro = budget.gyro_noise_sigma(ARW, 180.0)
-    accel = budget.accel_noise_sigma(VRW, 180.0)
-    assert math.degrees(gyro.attitude) == pytest.approx(0.665, abs=5e-4)
-    assert gyro.velocity == pytest.approx(11.88, abs=5e-3)
-    assert gyro.position == pytest.approx(829.7, abs=0.05)
-    assert accel.velocity == pytest.approx(0.01464, abs=5e-6)
-    assert accel.position == pytest.approx(1.526, abs=5e-4)
+# The paper's worked example (t = 180 s) as printed: short-interval forms (eqs. 7-9) of a
+# 0.05 deg/sqrt(s) gyro and a 110 ug/sqrt(Hz) accelerometer (1.1e-3 m/s^1.5), g = 9.81.
+PAPER_PRINTED_180S = {
+    "gyro attitude [deg]": "0.671",
+    "gyro velocity [m/s]": "11.9",
+    "gyro position [m]": "832.1",
+    "accel velocity [m/s]": "0.015",
+    "accel position [m]": "1.534",
+}
 
 
-def test_paper_example_short_interval_forms_match_the_printed_numbers() -> None:
+def _half_unit_of_last_digit(printed: str) -> float:
+    return 0.5 * 10.0 ** -len(printed.split(".")[1])
+
+
+def test_short_interval_forms_give_the_papers_printed_figures() -> None:
+    """Our eqs. 7-9 give the paper's printed numbers, to the precision it prints them."""
     gyro = budget.gyro_noise_sigma(ARW, 180.0, exact=False)
     accel = budget.accel_noise_sigma(VRW, 180.0, exact=False)
-    assert math.degrees(gyro.attitude) == pytest.approx(0.671, abs=5e-4)
-    assert gyro.velocity == pytest.approx(11.9, abs=0.05)
-    assert gyro.position == pytest.approx(832.1, abs=0.05)
-    assert accel.velocity == pytest.approx(0.015, abs=5e-4)
-    assert accel.position == pytest.approx(1.534, abs=5e-4)
+    ours = {
+        "gyro attitude [deg]": math.degrees(gyro.attitude),
+        "gyro velocity [m/s]": gyro.velocity,
+        "gyro position [m]": gyro.position,
+        "accel velocity [m/s]": accel.velocity,
+        "accel position [m]": accel.position,
+    }
+    for quantity, printed in PAPER_PRINTED_180S.items():
+        assert abs(ours[quantity] - float(printed)) <= _half_unit_of_last_digit(printed), quantity
+    # The inputs are the paper's: 0.05 deg/sqrt(s) (8.727e-4 rad/sqrt(s)) and the 1.1e-3
+    # m/s^1.5 it states for 110 ug/sqrt(Hz) (rounded: 110e-6 * 9.81 is 1.079e-3).
+    assert ARW == pytest.approx(math.radians(0.05), rel=1e-3)
+    assert VRW == 1.1e-3
+
+
+def test_exact_forms_at_the_papers_example_time_are_ours_not_printed() -> None:
+    """Eqs. 1-6 at 180 s as this library computes them (the paper prints only eqs. 7-9).
+
+    These are the figures the README and ``sinsfmu budget`` quote; they are checked against
+    50-digit arithmetic below, and lie within 1 % of the printed short-interval ones.
+    """
+    gyro = budget.gyro_noise_sigma(ARW, 180.0)
+    accel = budget.accel_noise_sigma(VRW, 180.0)
+    assert math.degrees(gyro.attitude) == pytest.approx(0.6653, abs=5e-5)
+    assert gyro.velocity == pytest.approx(11.877, abs=5e-4)
+    assert gyro.position == pytest.approx(829.68, abs=5e-3)
+    assert accel.velocity == pytest.approx(0.014636, abs=5e-7)
+    assert accel.position == pytest.approx(1.5261, abs=5e-5)
+    short_gyro = budget.gyro_noise_sigma(ARW, 180.0, exact=False)
+    for quantity in ("attitude", "velocity", "position"):
+        exact, short = getattr(gyro, quantity), getattr(short_gyro, quantity)
+        assert abs(exact / short - 1.0) < 0.01, quantity
 
 
 def _mp_exact(t: float) -> dict[str, float]:

@@ -12,9 +12,9 @@ from pathlib import Path
 
 import numpy as np
 import pytest
-from scipy.stats import chi2
 
 from sinsfmu import cli
+from sinsfmu.montecarlo import variance_ratio_bounds
 from sinsfmu.params import SinsParameters
 from sinsfmu.presets import PRESETS
 from sinsfmu.setting import parse_setting
@@ -152,7 +152,7 @@ def test_simulate_prints_summary_with_display_units(
     assert "attitude 1-sigma [deg]" in out
     sigma_line = next(line for line in out.splitlines() if line.startswith("position 1-sigma"))
     north = float(sigma_line.split()[-3])
-    assert north == pytest.approx(829.68, rel=1e-4)  # the paper's example, with the accel part
+    assert north == pytest.approx(829.68, rel=1e-4)  # eqs. 1-6 at the paper's example, with accel
 
 
 def test_simulate_seed_reproduces_and_differs(fmu_path: Path, tmp_path: Path) -> None:
@@ -255,8 +255,10 @@ def test_typo_through_the_entry_point_exits_non_zero(fmu_path: Path) -> None:
 
 
 # -- budget -------------------------------------------------------------------------------
-PAPER_180S = {
-    # row: (attitude deg, velocity m/s, position m) as the issue quotes them; None: not quoted
+OURS_180S = {
+    # row: (attitude deg, velocity m/s, position m) of this library's forms at the paper's
+    # example time (test_budget.py checks them; the paper prints only the short-interval
+    # ones, to fewer digits); None: no such figure
     "gyro_noise_exact": ("0.6653", "11.877", "829.68"),
     "gyro_noise_short": ("0.6708", "11.94", "832.15"),
     "accel_noise_exact": (None, "0.014636", "1.5261"),
@@ -270,7 +272,7 @@ def _tolerance(quoted: str) -> float:
     return max(1e-4 * float(quoted), 0.5 * 10.0**-decimals * (1 + 1e-9))
 
 
-def test_budget_json_has_the_paper_numbers_at_180_s() -> None:
+def test_budget_json_has_our_figures_for_the_papers_example() -> None:
     done = run_cli("budget", "--time", "180", "--json")
     assert done.returncode == 0, done.stderr
     report = json.loads(done.stdout)
@@ -278,7 +280,7 @@ def test_budget_json_has_the_paper_numbers_at_180_s() -> None:
     (entry,) = report["budget"]
     assert entry["time"] == 180.0
     rows = entry["rows"]
-    for row, quoted in PAPER_180S.items():
+    for row, quoted in OURS_180S.items():
         for channel, text in zip(("attitude", "velocity", "position"), quoted, strict=True):
             if text is not None:
                 got = rows[row][channel]
@@ -289,7 +291,7 @@ def test_budget_json_has_the_paper_numbers_at_180_s() -> None:
         assert rows["gyro_turn_on_bias"][channel] == 0.0
 
 
-def test_budget_text_prints_the_paper_numbers(capsys: pytest.CaptureFixture[str]) -> None:
+def test_budget_text_prints_our_figures_for_the_paper(capsys: pytest.CaptureFixture[str]) -> None:
     assert cli.main(["budget", "--time", "60", "180"]) == 0
     out = capsys.readouterr().out
     assert "t = 60 s" in out and "t = 180 s" in out
@@ -391,24 +393,33 @@ def test_montecarlo_netcdf_reads_back(ensemble: tuple[Path, str]) -> None:
         assert (nc.parent / "mc.png").read_bytes()[:8] == PNG_MAGIC
 
 
-def test_montecarlo_sample_sigma_within_chi_square_bounds(ensemble: tuple[Path, str]) -> None:
+def test_montecarlo_report_is_the_statistics_of_its_dataset(ensemble: tuple[Path, str]) -> None:
+    """The printed sample/predicted ratios and verdicts are those of the NetCDF's runs.
+
+    Whether such an ensemble has the predicted statistics is proven with enough runs by
+    test_montecarlo.py and test_fmu_fmpy.py (a band that rejects a 10 % sigma error needs
+    about 2000 runs per output); this run of 24 checks the report, not the model.
+    """
     import xarray as xr
 
     nc, stdout = ensemble
-    dof = RUNS - 1
-    lo, hi = chi2.ppf(0.0005, dof) / dof, chi2.ppf(0.9995, dof) / dof
+    lo, hi = (math.sqrt(b) for b in variance_ratio_bounds(RUNS))
+    assert f"ratio band {lo:.3f} .. {hi:.3f}" in stdout
+    printed = {line.split()[0]: line.split() for line in stdout.splitlines() if "_error." in line}
     with xr.open_dataset(nc, engine="h5netcdf") as ds:
         for kind in ("attitude", "velocity", "position"):
             for axis in ("north", "east", "down"):
-                sample = ds[f"{kind}_error.{axis}"].isel(time=-1).values
+                error = f"{kind}_error.{axis}"
+                sample = float(ds[error].isel(time=-1).std(ddof=1))
                 predicted = ds[f"sigma.{kind}.{axis}"].isel(time=-1).values
                 assert np.ptp(predicted) == 0.0  # the same prediction in every run
-                ratio = np.var(sample, ddof=1) / predicted[0] ** 2
-                assert lo < ratio < hi, (kind, axis, ratio)
+                ratio = sample / predicted[0]
+                row = printed[error]
+                assert float(row[4]) == pytest.approx(ratio, abs=5e-5), error
+                assert row[5] == ("ok" if lo <= ratio <= hi else "OUTSIDE"), error
         assert ds["sigma.velocity.down"].isel(run=0, time=-1) == pytest.approx(
             VRW * math.sqrt(20.0), rel=1e-12
         )
-    assert stdout.count(" ok") == 9
 
 
 def test_montecarlo_run_is_reproducible_from_its_seed(

@@ -13,14 +13,15 @@ from pathlib import Path
 
 import numpy as np
 import pytest
+from ensemble_checks import assert_matches_full_covariance, assert_rejects_ten_percent
 from fmpy import simulate_fmu
 from fmpy.fmi1 import FMICallException
 from fmpy.fmi2 import fmi2Discard
 from fmu_driver import BAD_STARTS, OUTPUT_NAMES, Instance, column, unpacked
-from scipy import stats
 
 from sinsfmu import budget
 from sinsfmu.params import SinsParameters
+from sinsfmu.stepper import Stepper
 
 DEFAULTS = SinsParameters()
 ARW = DEFAULTS.gyro.arw  # rad/s^0.5
@@ -138,27 +139,37 @@ def _final_outputs(fmu: Path, seed: int, start: dict[str, object]) -> dict[str, 
         return fmu_instance.outputs()
 
 
-def _chi2_bounds(runs: int, checks: int) -> tuple[float, float]:
-    """Two-sided 99.9 % bounds of sum(x^2)/sigma^2 for ``runs`` zero-mean samples."""
-    alpha = 1e-3 / checks
-    return stats.chi2.ppf(alpha / 2, runs), stats.chi2.ppf(1 - alpha / 2, runs)
+def _library_covariance(start: dict[str, object], steps: list[float]) -> np.ndarray:
+    """The 9x9 error covariance the library predicts after ``steps`` [s]."""
+    stepper = Stepper(SinsParameters.from_flat(start))
+    for h in steps:
+        stepper.step(h)
+    return stepper.error_covariance()
 
 
-def _assert_within(what: str, statistic: float, low: float, high: float) -> None:
-    assert low < statistic < high, f"{what}: chi2 {statistic:.1f} not in ({low:.1f}, {high:.1f})"
+def _assert_ensemble_matches(errors: np.ndarray, cov: np.ndarray, what: str) -> None:
+    """Final errors (9 error outputs x runs) are distributed as the covariance says.
+
+    The errors of all runs are whitened by the full 9x9 covariance and tested together
+    (9 x runs degrees of freedom), with enough runs that a covariance off by 10 % in sigma
+    fails the test (ERROR_OUTPUTS is the order of the library's error states).
+    """
+    assert_rejects_ten_percent(lambda k: assert_matches_full_covariance(errors, k**2 * cov, what))
 
 
-def test_ensemble_of_120_seeds_matches_the_sigma_outputs(fmu_path: Path) -> None:
-    runs = 120
-    finals = [_final_outputs(fmu_path, seed, ENSEMBLE_START) for seed in range(runs)]
-    low, high = _chi2_bounds(runs, len(ERROR_OUTPUTS))
-    for error in ERROR_OUTPUTS:
+def _errors(finals: list[dict[str, float]]) -> np.ndarray:
+    return np.array([[f[error] for f in finals] for error in ERROR_OUTPUTS])
+
+
+def test_ensemble_of_200_seeds_matches_the_predicted_covariance(fmu_path: Path) -> None:
+    finals = [_final_outputs(fmu_path, seed, ENSEMBLE_START) for seed in range(200)]
+    cov = _library_covariance(ENSEMBLE_START, ENSEMBLE_STEPS)
+    for k, error in enumerate(ERROR_OUTPUTS):
         quantity, axis = error.split("_error.")
-        sigma = finals[0][f"sigma.{quantity}.{axis}"]
-        assert sigma > 0 and all(f[f"sigma.{quantity}.{axis}"] == sigma for f in finals)
-        samples = np.array([f[error] for f in finals])
-        statistic = float(np.sum(samples**2) / sigma**2)
-        _assert_within(error, statistic, low, high)
+        outputs = {f[f"sigma.{quantity}.{axis}"] for f in finals}
+        assert len(outputs) == 1, error  # the same prediction in every run
+        assert outputs.pop() == pytest.approx(math.sqrt(cov[k, k]), rel=1e-12), error
+    _assert_ensemble_matches(_errors(finals), cov, "seeds")
 
 
 def test_equal_seeds_are_identical_and_different_seeds_differ(fmu_path: Path) -> None:
@@ -203,13 +214,9 @@ def test_noise_input_at_density_over_sqrt_h_has_the_internal_source_statistics(
 ) -> None:
     """White noise fed to ``*.noise_input.*`` at density/sqrt(h) per step, internal sources off.
 
-    The ensemble's errors must have the sigmas the FMU predicts for the internal sources.
+    The ensemble's errors must have the covariance of the internal white-noise sources.
     """
-    h, n_steps, runs = 1.0, 60, 150
-    with Instance(fmu_path) as internal:
-        internal.initialise({"noise_enabled": False})
-        internal.run([h] * n_steps)
-        predicted = internal.outputs()
+    h, n_steps, runs = 1.0, 60, 200
     rng = np.random.default_rng(20261215)
     inputs = [f"{s}.noise_input.{a}" for s in ("gyro", "accel") for a in "xyz"]
     density = np.repeat([ARW, VRW], 3)
@@ -222,12 +229,8 @@ def test_noise_input_at_density_over_sqrt_h_has_the_internal_source_statistics(
                 external.step(h)
             finals.append(external.outputs())
     assert all(f["sigma.attitude.north"] == 0.0 for f in finals)  # inputs are not in P
-    low, high = _chi2_bounds(runs, len(ERROR_OUTPUTS))
-    for error in ERROR_OUTPUTS:
-        quantity, axis = error.split("_error.")
-        sigma = predicted[f"sigma.{quantity}.{axis}"]
-        statistic = float(sum(f[error] ** 2 for f in finals) / sigma**2)
-        _assert_within(error, statistic, low, high)
+    cov = _library_covariance({}, [h] * n_steps)  # the internal white noise: ARW and VRW
+    _assert_ensemble_matches(_errors(finals), cov, "noise inputs")
 
 
 # -- variable steps ----------------------------------------------------------------------

@@ -7,14 +7,19 @@ import zlib
 
 import numpy as np
 import pytest
-from scipy.stats import chi2
+from ensemble_checks import (
+    CONFIDENCE,
+    assert_matches_covariance,
+    assert_matches_full_covariance,
+    assert_rejects_ten_percent,
+)
 
 from sinsfmu.ensemble import run_ensemble
 from sinsfmu.params import SinsParameters
 from sinsfmu.stepper import Stepper
 
 RUNS = 2000
-CONFIDENCE = 0.999
+"""99.9 % band of s^2/sigma^2: [0.90, 1.11], so a sigma off by 10 % (0.81, 1.21) fails."""
 QUIET = {"gyro.arw": 0.0, "accel.vrw": 0.0}
 SOURCES = {
     "gyro white": {"gyro.arw": 8.727e-4},
@@ -26,38 +31,6 @@ SOURCES = {
     "gyro random walk": {"gyro.rate_random_walk": 1e-6},
     "accel random walk": {"accel.random_walk": 1e-4},
 }
-
-
-def variance_ratio_bounds(runs: int, confidence: float = CONFIDENCE) -> tuple[float, float]:
-    """Two-sided bounds of s^2/sigma^2 for a normal sample of ``runs`` (mean estimated)."""
-    dof = runs - 1
-    alpha = 1.0 - confidence
-    return chi2.ppf(alpha / 2, dof) / dof, chi2.ppf(1 - alpha / 2, dof) / dof
-
-
-def assert_matches_covariance(errors: np.ndarray, sigma: np.ndarray, label: str) -> None:
-    """errors (9, runs) against predicted sigma (9,): every active state within bounds."""
-    lo, hi = variance_ratio_bounds(errors.shape[1])
-    active = sigma > 0
-    assert np.any(active), label
-    ratio = np.var(errors[active], axis=1, ddof=1) / sigma[active] ** 2
-    assert np.all((ratio > lo) & (ratio < hi)), f"{label}: s^2/sigma^2 = {ratio}, [{lo}, {hi}]"
-
-
-def assert_matches_full_covariance(errors: np.ndarray, cov: np.ndarray, label: str) -> None:
-    """Mahalanobis test of the full covariance (correlations included): sum d^2 ~ chi2."""
-    active = np.flatnonzero(np.diag(cov) > 0)
-    c = cov[np.ix_(active, active)]
-    e = errors[active]
-    scale = np.sqrt(np.diag(c))
-    corr = c / np.outer(scale, scale)
-    w, v = np.linalg.eigh(corr)
-    keep = w > 1e-9 * w.max()
-    z = (v[:, keep].T @ (e / scale[:, None])) / np.sqrt(w[keep])[:, None]
-    total = float(np.sum(z**2))
-    dof = z.size
-    alpha = 1.0 - CONFIDENCE
-    assert chi2.ppf(alpha / 2, dof) < total < chi2.ppf(1 - alpha / 2, dof), label
 
 
 def _predicted_covariance(params: SinsParameters, step: float, n_steps: int) -> np.ndarray:
@@ -84,12 +57,16 @@ def test_each_source_matches_predicted_covariance(source: str, step: float, n_st
     )
 
 
-def test_check_detects_a_wrong_noise_scaling() -> None:
-    """The same check fails when the prediction is off by 10 % in sigma."""
+def test_checks_reject_a_prediction_off_by_ten_percent_in_sigma() -> None:
+    """With RUNS runs both checks fail when the predicted sigma is scaled by 0.9 or 1.1."""
     params = SinsParameters.from_flat({**QUIET, "gyro.arw": 8.727e-4})
     result = run_ensemble(params, RUNS, 1.0, 120, record_every=120, seed=11)
-    with pytest.raises(AssertionError):
-        assert_matches_covariance(result.errors[-1], 1.1 * result.predicted_sigma[-1], "scaled")
+    errors, sigma = result.errors[-1], result.predicted_sigma[-1]
+    cov = _predicted_covariance(params, 1.0, 120)
+    assert_rejects_ten_percent(lambda k: assert_matches_covariance(errors, k * sigma, "scaled"))
+    assert_rejects_ten_percent(
+        lambda k: assert_matches_full_covariance(errors, k**2 * cov, "scaled")
+    )
 
 
 def test_statistics_do_not_depend_on_step_size() -> None:
@@ -126,7 +103,12 @@ def test_ensemble_reproducible_from_its_seed() -> None:
 
 
 def test_stepper_sample_paths_match_its_covariance() -> None:
-    """The FMU's own sampling (Philox, S, initial draws) over many seeds, all sources on."""
+    """The FMU's own sampling (Philox, S, initial draws) over many seeds, all sources on.
+
+    400 runs of 9 correlated errors: the whitened test has 3600 degrees of freedom, so its
+    band (about +-8 % in variance) rejects a covariance off by 10 % in sigma (shown below).
+    A per-output test would need about 2000 runs for that, so none is made here.
+    """
     flat = {key: value for source in SOURCES.values() for key, value in source.items()}
     runs, step, n_steps = 400, 4.0, 15
     finals = []
@@ -137,5 +119,6 @@ def test_stepper_sample_paths_match_its_covariance() -> None:
         finals.append(stepper.error_states())
     errors = np.array(finals).T
     cov = stepper.error_covariance()
-    assert_matches_covariance(errors, np.sqrt(np.diag(cov)), "stepper")
-    assert_matches_full_covariance(errors, cov, "stepper")
+    assert_rejects_ten_percent(
+        lambda k: assert_matches_full_covariance(errors, k**2 * cov, "stepper")
+    )
