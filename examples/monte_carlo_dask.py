@@ -68,6 +68,7 @@ def main(argv: list[str] | None = None) -> int:
         params,
         args.out / "monte_carlo_dask.png",
         f"SinsErrors FMU Monte Carlo on dask: {args.runs} runs, step {args.step:g} s",
+        runs=args.runs,
     )
     print(f"netcdf: {nc}\nplot: {plot}")
     lo, hi = (math.sqrt(b) for b in variance_ratio_bounds(args.runs))

@@ -472,3 +472,78 @@ def test_montecarlo_without_a_scheduler_is_an_error(
     args = ["montecarlo", "--fmu", str(fmu_path), "--runs", "2", "--stop", "1"]
     assert cli.main([*args, "--scheduler", "tcp://127.0.0.1:9"]) == 1
     assert "monte carlo failed" in capsys.readouterr().err
+
+
+# -- rough edges: each refused before a run starts, with a message and no traceback --------
+@pytest.mark.parametrize(
+    ("args", "words"),
+    [
+        (["--stop", "180", "--step", "1000"], ["step (1000 s)", "longer", "stop time (180 s)"]),
+        (["--stop", "0"], ["> 0"]),
+        (["--stop", "2e6", "--step", "0.01"], ["2e+08", "--yes"]),
+        (["--preset", "paper-mems", "--preset", "navigation-grade"], ["--preset given 2 times"]),
+        (["--record-every", "0", "--csv", "x.csv"], ["--record-every must be >= 1"]),
+    ],
+    ids=["step-beyond-stop", "zero-stop", "huge-run", "two-presets", "record-every"],
+)
+def test_simulate_refuses_a_bad_request_at_once(
+    args: list[str], words: list[str], capsys: pytest.CaptureFixture[str], fmu_path: Path
+) -> None:
+    assert cli.main(["simulate", "--fmu", str(fmu_path), *args]) == 1
+    captured = capsys.readouterr()
+    assert captured.out == ""
+    for word in words:
+        assert word in captured.err, captured.err
+    assert "Traceback" not in captured.err
+
+
+def test_output_paths_are_checked_before_the_run(
+    fmu_path: Path, tmp_path: Path, capsys: pytest.CaptureFixture[str]
+) -> None:
+    cases = {
+        ("--plot", str(tmp_path)): "is a directory",
+        ("--plot", str(tmp_path / "figure")): "must end in .png",
+        ("--csv", str(tmp_path / "missing" / "run.csv")): "does not exist",
+    }
+    for (option, path), words in cases.items():
+        assert cli.main(["simulate", "--fmu", str(fmu_path), option, path]) == 1, option
+        captured = capsys.readouterr()
+        assert captured.out == "" and words in captured.err and option in captured.err
+    assert list(tmp_path.iterdir()) == []  # nothing written anywhere
+
+
+def test_montecarlo_refuses_outputs_and_steps_it_cannot_honour(
+    fmu_path: Path, tmp_path: Path, capsys: pytest.CaptureFixture[str]
+) -> None:
+    base = ["montecarlo", "--fmu", str(fmu_path), "--runs", "4", "--stop", "1"]
+    assert cli.main([*base, "--step", "0.3"]) == 1
+    assert "whole number of steps" in capsys.readouterr().err
+    assert cli.main([*base, "--step", "0.5", "--out", str(tmp_path / "mc.csv")]) == 1
+    assert "must end in .nc" in capsys.readouterr().err
+
+
+def test_simulate_ends_exactly_at_a_stop_that_is_not_a_whole_number_of_steps(
+    fmu_path: Path, tmp_path: Path
+) -> None:
+    csv = tmp_path / "run.csv"
+    args = ["simulate", "--fmu", str(fmu_path), "--stop", "10", "--step", "3", "--csv", str(csv)]
+    assert cli.main(args) == 0
+    _, table = read_csv(csv)
+    np.testing.assert_array_equal(table[:, 0], [0.0, 3.0, 6.0, 9.0, 10.0])
+
+
+def test_csv_thinned_and_in_display_units(fmu_path: Path, tmp_path: Path) -> None:
+    full, thin = tmp_path / "full.csv", tmp_path / "thin.csv"
+    common = ["simulate", "--fmu", str(fmu_path), "--stop", "10", "--step", "0.5"]
+    assert cli.main([*common, "--csv", str(full)]) == 0
+    extra = ["--record-every", "3", "--units", "display"]
+    assert cli.main([*common, "--csv", str(thin), *extra]) == 0
+    header_si, si = read_csv(full)
+    header_shown, shown = read_csv(thin)
+    rows = [0, 3, 6, 9, 12, 15, 18, 20]  # every third sample and the last (t = 10 s)
+    np.testing.assert_array_equal(shown[:, 0], si[rows, 0])
+    phi = header_si.index("attitude_error.north [rad]")
+    assert header_shown[phi] == "attitude_error.north [deg]"
+    np.testing.assert_allclose(shown[:, phi], np.degrees(si[rows, phi]), rtol=1e-12)
+    rate = header_si.index("gyro.total_error.x [rad/s]")
+    assert header_shown[rate] == "gyro.total_error.x [deg/h]"

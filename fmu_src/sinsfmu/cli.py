@@ -10,12 +10,14 @@ from __future__ import annotations
 import argparse
 import importlib
 import json
+import os
 import sys
 from collections.abc import Sequence
 from pathlib import Path
 from typing import TYPE_CHECKING
 
 from . import __version__
+from .simulate import CONFIRM_STEPS
 
 if TYPE_CHECKING:
     from .params import SinsParameters
@@ -56,6 +58,16 @@ def _build_native(dest: str | None) -> int:
     return 0
 
 
+def _preset_name(args: argparse.Namespace) -> str | None:
+    """The one ``--preset`` given (or None); ValueError if it was given more than once."""
+    names: list[str] = args.preset or []
+    if len(names) > 1:
+        raise ValueError(
+            f"--preset given {len(names)} times ({', '.join(names)}); {args.command} takes one"
+        )
+    return names[0] if names else None
+
+
 def _parameters(
     args: argparse.Namespace, seed: int | None = None
 ) -> tuple[SinsParameters, dict[str, float]]:
@@ -63,16 +75,35 @@ def _parameters(
     from .setting import parse_settings, resolve_parameters
 
     settings = parse_settings(args.set)
-    return resolve_parameters(args.preset, settings, seed), settings.inputs
+    return resolve_parameters(_preset_name(args), settings, seed), settings.inputs
+
+
+def _check_output(path: Path | None, option: str, suffix: str | None = None) -> None:
+    """Refuse, before a run starts, an output path that cannot be written as typed."""
+    if path is None:
+        return
+    if path.is_dir():
+        raise ValueError(f"{option}: {path} is a directory; give a file name")
+    if suffix is not None and path.suffix.lower() != suffix:
+        raise ValueError(f"{option}: {path} must end in {suffix} (the file is written as typed)")
+    parent = path.parent if str(path.parent) else Path(".")
+    if not parent.is_dir():
+        raise ValueError(f"{option}: the directory {parent} does not exist")
+    if not os.access(parent, os.W_OK):
+        raise ValueError(f"{option}: the directory {parent} is not writable")
 
 
 def _cmd_simulate(args: argparse.Namespace) -> int:
-    from .simulate import ensure_fmu, run_fmu, steps_of, write_csv
+    from .simulate import check_run_size, ensure_fmu, run_fmu, write_csv
     from .summary import simulation_summary
 
     try:
         params, inputs = _parameters(args, args.seed)
-        steps_of(args.stop, args.step)
+        check_run_size(args.stop, args.step, args.yes)
+        if args.record_every < 1:
+            raise ValueError(f"--record-every must be >= 1, got {args.record_every}")
+        _check_output(args.csv, "--csv")
+        _check_output(args.plot, "--plot", ".png")
         fmu = ensure_fmu(args.fmu)
     except (ValueError, KeyError, FileNotFoundError, RuntimeError) as exc:
         return _error(exc)
@@ -82,12 +113,21 @@ def _cmd_simulate(args: argparse.Namespace) -> int:
         return _error(f"simulation failed: {exc}")
     print(simulation_summary(result))
     if args.csv:
-        write_csv(result, args.csv)
+        write_csv(
+            result,
+            args.csv,
+            record_every=args.record_every,
+            display_units=args.units == "display",
+        )
         print(f"csv: {args.csv}")
     if args.plot:
         from .plotting import plot_simulation
 
-        heading = f"SinsErrors FMU ({args.preset or 'defaults'}), seed {params.seed}"
+        preset = _preset_name(args)
+        heading = (
+            f"SinsErrors FMU{f' ({preset})' if preset else ''}: seed {params.seed}, "
+            f"step {args.step:g} s"
+        )
         plot_simulation(result, args.plot, heading)
         print(f"plot: {args.plot}")
     return 0
@@ -114,20 +154,23 @@ def _cmd_budget(args: argparse.Namespace) -> int:
 def _cmd_montecarlo(args: argparse.Namespace) -> int:
     from .montecarlo import (
         check_runs,
+        check_whole_steps,
         checks_text,
         require_netcdf_writer,
         run_montecarlo,
         sigma_checks,
         write_netcdf,
     )
-    from .simulate import ensure_fmu, steps_of
+    from .simulate import ensure_fmu
 
     try:
         params, inputs = _parameters(args)
         check_runs(args.runs, args.seed0)
         if args.workers < 1:
             raise ValueError(f"--workers must be >= 1, got {args.workers}")
-        steps_of(args.stop, args.step)
+        check_whole_steps(args.stop, args.step)
+        _check_output(args.out, "--out", ".nc")
+        _check_output(args.plot, "--plot", ".png")
         if args.out:
             require_netcdf_writer()
         fmu = ensure_fmu(args.fmu)
@@ -165,6 +208,7 @@ def _cmd_montecarlo(args: argparse.Namespace) -> int:
             args.plot,
             f"SinsErrors FMU Monte Carlo: {args.runs} runs, seeds {args.seed0}.."
             f"{args.seed0 + args.runs - 1}, step {args.step:g} s",
+            runs=args.runs,
         )
         print(f"plot: {args.plot}")
     return 0
@@ -185,7 +229,9 @@ def _cmd_presets(args: argparse.Namespace) -> int:
 
 
 def _add_model_options(parser: argparse.ArgumentParser) -> None:
-    parser.add_argument("--preset", default=None, help="IMU preset (see `sinsfmu presets`)")
+    parser.add_argument(
+        "--preset", action="append", default=None, help="IMU preset (see `sinsfmu presets`)"
+    )
     parser.add_argument(
         "--set",
         action="append",
@@ -222,7 +268,25 @@ def make_parser() -> argparse.ArgumentParser:
     sim.add_argument("--step", type=float, default=0.01, help="communication step [s] (0.01)")
     sim.add_argument("--seed", type=int, default=None, help="random seed (the FMU's `seed`)")
     sim.add_argument("--csv", type=Path, default=None, help="write all outputs vs time")
-    sim.add_argument("--plot", type=Path, default=None, help="write a PNG plot")
+    sim.add_argument(
+        "--record-every",
+        type=int,
+        default=1,
+        metavar="K",
+        help="CSV: every K-th step, and the last (1)",
+    )
+    sim.add_argument(
+        "--units",
+        choices=("si", "display"),
+        default="si",
+        help="CSV units: si, or the display units deg, deg/h, ... (si)",
+    )
+    sim.add_argument("--plot", type=Path, default=None, help="write a PNG plot (FILE.png)")
+    sim.add_argument(
+        "--yes",
+        action="store_true",
+        help=f"run even when the run has more than {CONFIRM_STEPS:.0e} steps",
+    )
     sim.set_defaults(handler=_cmd_simulate)
 
     budget = commands.add_parser("budget", help="closed-form error budget (the paper's table)")

@@ -6,6 +6,7 @@ display unit is shown in its SI unit. Not bundled into the FMU.
 
 from __future__ import annotations
 
+import re
 from typing import Any
 
 from .variables import BY_NAME, UNITS, DisplayUnit
@@ -28,6 +29,26 @@ def unit_label(name: str) -> str:
     if unit is not None:
         return unit.name
     return BY_NAME[name].unit or ""
+
+
+_SUPERSCRIPTS = str.maketrans("0123456789.-", "⁰¹²³⁴⁵⁶⁷⁸⁹·⁻")
+
+
+def typeset_unit(label: str) -> str:
+    """A unit as people write it: ``deg/h0.5`` -> ``deg/√h``, ``ug`` -> ``µg``.
+
+    FMI unit names write powers as trailing numbers (``s1.5``, ``Hz0.5``); a power 0.5 is
+    shown as a square root and any other power as a superscript.
+    """
+
+    def power(match: re.Match[str]) -> str:
+        base, exponent = match.group(1), match.group(2)
+        if exponent == "0.5":
+            return f"√{base}"
+        return base + exponent.translate(_SUPERSCRIPTS)
+
+    micro = re.sub(r"\bug\b", "µg", label)
+    return re.sub(r"([A-Za-z]+)(\d+(?:\.\d+)?)", power, micro)
 
 
 def to_display(name: str, value: Any) -> Any:

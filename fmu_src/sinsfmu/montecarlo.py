@@ -22,7 +22,7 @@ from typing import Any
 import numpy as np
 
 from .params import SEED_MAX, SinsParameters
-from .simulate import start_values, steps_of
+from .simulate import is_whole_number_of_steps, start_values, steps_of
 from .stepper import OUTPUT_NAMES
 from .variables import BY_NAME
 
@@ -80,6 +80,19 @@ def run_seed(
     )
     rows = result[::record_every]
     return np.column_stack([np.asarray(rows[name], dtype=float) for name in OUTPUT_NAMES])
+
+
+def check_whole_steps(stop: float, step: float) -> None:
+    """Raise ``ValueError`` unless ``stop`` [s] is a whole number of ``step`` [s] (> 0).
+
+    An ensemble's runs share one time axis of equal steps.
+    """
+    steps_of(stop, step)
+    if not is_whole_number_of_steps(stop, step):
+        raise ValueError(
+            f"an ensemble needs the stop time ({stop:g} s) to be a whole number of steps "
+            f"({step:g} s): {stop / step:.6g} steps"
+        )
 
 
 def check_runs(runs: int, seed0: int) -> None:
@@ -201,6 +214,7 @@ def run_montecarlo(
     from tqdm import tqdm
 
     check_runs(runs, seed0)
+    check_whole_steps(stop, step)
     every = record_every or record_every_for(stop, step)
     n_steps = steps_of(stop, step)
     values = start_values(params, inputs)

@@ -6,6 +6,7 @@ passed. FMPy and tqdm are imported inside the functions (not bundled into the FM
 
 from __future__ import annotations
 
+import math
 import sys
 from collections.abc import Callable
 from dataclasses import dataclass, field
@@ -77,11 +78,43 @@ def start_values(params: SinsParameters, inputs: dict[str, float] | None = None)
     return values
 
 
+CONFIRM_STEPS = 10_000_000
+"""Runs of more communication steps than this are made only when asked (``--yes``)."""
+
+
 def steps_of(stop: float, step: float) -> int:
-    """Number of communication steps of ``step`` [s] to ``stop`` [s] (rounded)."""
-    if not step > 0.0 or not stop > 0.0:
-        raise ValueError(f"stop and step must be > 0 s, got stop={stop!r}, step={step!r}")
-    return max(1, round(stop / step))
+    """Number of communication steps of ``step`` [s] that end exactly at ``stop`` [s].
+
+    Where ``stop`` is not a whole number of steps (to 1e-9 of a step) the last step is the
+    shorter remainder, as FMPy makes it. A ``step`` longer than ``stop`` is refused.
+    """
+    if not (math.isfinite(step) and step > 0.0) or not (math.isfinite(stop) and stop > 0.0):
+        raise ValueError(
+            f"stop and step must be finite and > 0 s, got stop={stop!r}, step={step!r}"
+        )
+    if step > stop:
+        raise ValueError(f"the step ({step:g} s) is longer than the stop time ({stop:g} s)")
+    ratio = stop / step
+    whole = round(ratio)
+    return whole if abs(ratio - whole) <= 1e-9 * ratio else math.ceil(ratio)
+
+
+def is_whole_number_of_steps(stop: float, step: float) -> bool:
+    """``stop`` [s] is a whole number of steps of ``step`` [s] (to 1e-9 of a step)."""
+    ratio = stop / step
+    return abs(ratio - round(ratio)) <= 1e-9 * ratio
+
+
+def check_run_size(stop: float, step: float, confirmed: bool) -> int:
+    """:func:`steps_of`, refusing a run of more than :data:`CONFIRM_STEPS` unless confirmed."""
+    n_steps = steps_of(stop, step)
+    if n_steps > CONFIRM_STEPS and not confirmed:
+        raise ValueError(
+            f"this run is {n_steps:.3g} communication steps (stop {stop:g} s / step {step:g} s), "
+            f"more than {CONFIRM_STEPS:.0e}: it may take hours and its output gigabytes; "
+            "pass --yes to run it, or choose a longer --step"
+        )
+    return n_steps
 
 
 def _progress_callback(stop: float, n_steps: int) -> tuple[Callable[..., bool] | None, Any]:
@@ -121,7 +154,7 @@ def run_fmu(
         result = fmpy.simulate_fmu(
             str(fmu),
             start_time=0.0,
-            stop_time=n_steps * step,
+            stop_time=stop,
             output_interval=step,
             start_values=start_values(params, inputs),
             output=list(OUTPUT_NAMES),
@@ -146,9 +179,45 @@ def from_fmpy(
     )
 
 
-def write_csv(result: SimulationResult, path: Path | str) -> None:
-    """All outputs vs time [SI] as CSV; the header names each column with its unit."""
+def write_csv(
+    result: SimulationResult,
+    path: Path | str,
+    *,
+    record_every: int = 1,
+    display_units: bool = False,
+) -> None:
+    """Outputs vs time as CSV; the header names each column with its unit.
+
+    Parameters
+    ----------
+    record_every
+        Keep every k-th sample (t = 0 included) and always the last one.
+    display_units
+        Columns in the variables' display units (deg, deg/h, ...) instead of SI.
+    """
+    from .display import to_display, unit_label
+
+    if record_every < 1:
+        raise ValueError(f"--record-every must be >= 1, got {record_every}")
+    rows = np.arange(0, len(result.time), record_every)
+    if rows[-1] != len(result.time) - 1:
+        rows = np.append(rows, len(result.time) - 1)
     names = list(OUTPUT_NAMES)
-    header = ",".join(["time [s]"] + [f"{n} [{BY_NAME[n].unit}]" for n in names])
-    table = np.column_stack([result.time] + [result.outputs[n] for n in names])
-    np.savetxt(path, table, delimiter=",", header=header, comments="", fmt="%.17g")
+    columns = [result.time[rows]]
+    header = ["time [s]"]
+    for name in names:
+        values = result.outputs[name][rows]
+        if display_units:
+            columns.append(np.asarray(to_display(name, values), dtype=float))
+            header.append(f"{name} [{unit_label(name)}]")
+        else:
+            columns.append(values)
+            header.append(f"{name} [{BY_NAME[name].unit}]")
+    np.savetxt(
+        path,
+        np.column_stack(columns),
+        delimiter=",",
+        header=",".join(header),
+        comments="",
+        fmt="%.17g",
+    )

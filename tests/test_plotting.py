@@ -1,0 +1,79 @@
+"""The figures users read: the README picture's figure is rendered and its layout checked.
+
+``sinsfmu simulate --plot docs/paper-scenario.png`` writes the README picture; these tests
+build the same figure (plotting.simulation_figure, which that command saves) from a run
+of the paper scenario and check what makes it readable, so a plotting change that breaks
+it fails here.
+"""
+
+from __future__ import annotations
+
+from pathlib import Path
+
+import numpy as np
+
+from sinsfmu import cli
+from sinsfmu.display import typeset_unit
+from sinsfmu.montecarlo import variance_ratio_bounds
+from sinsfmu.params import SinsParameters
+from sinsfmu.plotting import sigma_comparison_figure, simulation_figure
+from sinsfmu.simulate import run_fmu
+
+PNG_MAGIC = b"\x89PNG\r\n\x1a\n"
+
+
+def test_units_are_typeset() -> None:
+    assert typeset_unit("deg/h0.5") == "deg/√h"
+    assert typeset_unit("ug/Hz0.5") == "µg/√Hz"
+    assert typeset_unit("m/s2") == "m/s²"
+    assert typeset_unit("rad/s1.5") == "rad/s¹·⁵"
+    assert typeset_unit("m/s/h0.5") == "m/s/√h"
+
+
+def test_paper_scenario_figure_is_readable(fmu_path: Path) -> None:
+    params = SinsParameters()
+    result = run_fmu(fmu_path, params, 180.0, 0.5, progress=False)
+    plt, fig = simulation_figure(result, "paper scenario")
+    try:
+        panels = np.reshape(fig.axes, (3, 2))
+        # horizontal and vertical axes in panels of their own, one row per quantity
+        for row, quantity in zip(panels, ("attitude", "velocity", "position"), strict=True):
+            horizontal = {line.get_label() for line in row[0].get_lines()}
+            vertical = {line.get_label() for line in row[1].get_lines()}
+            assert {"north error", "east error"} <= horizontal and "down error" not in horizontal
+            assert "down error" in vertical and "north error" not in vertical
+            assert row[0].get_ylabel().startswith(quantity)
+        # north and east envelopes are equal by symmetry here: drawn once, not on top
+        envelopes = [ln for ln in panels[2, 0].get_lines() if "σ" in ln.get_label()]
+        assert sorted(ln.get_label() for ln in envelopes) == ["±1σ", "±3σ"]
+        # one legend for the figure, none repeated in the panels
+        assert len(fig.legends) == 1 and all(ax.get_legend() is None for ax in fig.axes)
+        assert panels[0, 0].get_ylabel() == "attitude [deg]"
+        caption = " ".join(text.get_text() for text in fig.texts)
+        assert "gyro.arw = 3 deg/√h" in caption and "h0.5" not in caption
+    finally:
+        plt.close(fig)
+
+
+def test_monte_carlo_figure_draws_the_chi_square_band() -> None:
+    time = np.linspace(0.0, 10.0, 11)
+    keys = [f"{q}.{a}" for q in ("attitude", "velocity", "position") for a in AXES]
+    predicted = {key: np.sqrt(time) for key in keys}
+    plt, fig = sigma_comparison_figure(time, predicted, predicted, SinsParameters(), runs=50)
+    try:
+        lo, hi = (np.sqrt(b) for b in variance_ratio_bounds(50))
+        band = fig.axes[0].collections[0]
+        top = band.get_paths()[0].vertices[:, 1].max()
+        assert np.isclose(top, hi * np.sqrt(10.0) * 180.0 / np.pi, rtol=1e-9)
+        assert lo < 1.0 < hi
+    finally:
+        plt.close(fig)
+
+
+AXES = ("north", "east", "down")
+
+
+def test_readme_picture_command_writes_the_png(fmu_path: Path, tmp_path: Path) -> None:
+    png = tmp_path / "paper-scenario.png"
+    assert cli.main(["simulate", "--fmu", str(fmu_path), "--step", "0.5", "--plot", str(png)]) == 0
+    assert png.read_bytes()[:8] == PNG_MAGIC
