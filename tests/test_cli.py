@@ -276,19 +276,31 @@ def test_budget_json_has_our_figures_for_the_papers_example() -> None:
     done = run_cli("budget", "--time", "180", "--json")
     assert done.returncode == 0, done.stderr
     report = json.loads(done.stdout)
-    assert report["units"] == {"attitude": "deg", "velocity": "m/s", "position": "m"}
+    assert report["units"] == {
+        "attitude": "deg",
+        "velocity": "m/s",
+        "position": "m",
+        "horizontal": "m",
+    }
     (entry,) = report["budget"]
     assert entry["time"] == 180.0
-    rows = entry["rows"]
+    rows = entry["paper_forms"]
     for row, quoted in OURS_180S.items():
         for channel, text in zip(("attitude", "velocity", "position"), quoted, strict=True):
             if text is not None:
                 got = rows[row][channel]
                 assert abs(got - float(text)) <= _tolerance(text), (row, channel, got, text)
-    for channel in ("attitude", "velocity", "position"):
-        total = math.hypot(rows["gyro_noise_exact"][channel], rows["accel_noise_exact"][channel])
-        assert rows["total_exact"][channel] == pytest.approx(total, rel=1e-12)
-        assert rows["gyro_turn_on_bias"][channel] == 0.0
+    # the model's rows by source: the defaults configure the two white noises only
+    assert set(entry["sources"]) == {"gyro.arw", "accel.vrw"}
+    assert entry["sources"]["gyro.arw"]["position"]["north"] == pytest.approx(829.68, rel=1e-5)
+    for quantity in ("attitude", "velocity", "position"):
+        for axis in ("north", "east", "down"):
+            parts = [entry["sources"][s][quantity][axis] for s in ("gyro.arw", "accel.vrw")]
+            total = entry["total"][quantity][axis]
+            assert total == pytest.approx(math.hypot(*parts), rel=1e-12)
+    drms = math.hypot(entry["total"]["position"]["north"], entry["total"]["position"]["east"])
+    assert entry["horizontal"]["drms"] == pytest.approx(drms, rel=1e-12)
+    assert entry["horizontal"]["2drms"] == pytest.approx(2 * drms, rel=1e-12)
 
 
 def test_budget_text_prints_our_figures_for_the_paper(capsys: pytest.CaptureFixture[str]) -> None:
@@ -298,17 +310,32 @@ def test_budget_text_prints_our_figures_for_the_paper(capsys: pytest.CaptureFixt
     block = out.split("t = 180 s")[1]
     for text in ("0.6653", "11.877", "829.68", "832.15", "0.014636", "1.5261", "1.5337"):
         assert text in block
+    assert "CEP (50 %)" in block and "total (the FMU's sigma.*)" in block
 
 
-def test_budget_with_turn_on_bias_and_datasheet_units(capsys: pytest.CaptureFixture[str]) -> None:
+def test_budget_has_a_row_for_every_configured_source(capsys: pytest.CaptureFixture[str]) -> None:
     from sinsfmu.budget import bias_response
 
     args = ["budget", "--time", "180", "--json", "--set", "gyro.turn_on_bias_sigma=10deg/h"]
+    args += ["--set", "gyro.markov_bias_sigma=1deg/h", "--set", "accel.random_walk=1e-5"]
+    args += ["--set", "accel.bias.x=100ug", "--set", "init.velocity_error.east=0.2"]
     assert cli.main(args) == 0
-    rows = json.loads(capsys.readouterr().out)["budget"][0]["rows"]
+    entry = json.loads(capsys.readouterr().out)["budget"][0]
+    assert list(entry["sources"]) == [
+        "gyro.arw",
+        "gyro.turn_on_bias_sigma",
+        "gyro.markov_bias_sigma",
+        "accel.vrw",
+        "accel.random_walk",
+    ]
     expected = bias_response(10 * DEG / 3600.0, 0.0, 180.0)
-    assert rows["gyro_turn_on_bias"]["position"] == pytest.approx(abs(expected.position))
-    assert rows["total_exact"]["position"] > rows["gyro_noise_exact"]["position"]
+    turn_on = entry["sources"]["gyro.turn_on_bias_sigma"]
+    assert turn_on["position"]["north"] == pytest.approx(abs(expected.position), rel=1e-9)
+    assert entry["paper_forms"]["gyro_turn_on_bias"]["position"] == pytest.approx(
+        abs(expected.position)
+    )
+    assert entry["known_bias"]["velocity"]["north"] > 0.0  # an x accelerometer bias
+    assert entry["initial_errors"]["velocity"]["east"] != 0.0
 
 
 def test_budget_rejects_inputs(capsys: pytest.CaptureFixture[str]) -> None:

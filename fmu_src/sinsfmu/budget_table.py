@@ -1,12 +1,17 @@
-"""Paper-style error budget table of one horizontal Schuler channel (DESIGN 2).
+"""The error budget as a table and as JSON (``sinsfmu budget``).
 
-Rows, at each time: 1-sigma attitude [deg], velocity [m/s] and position [m] errors from gyro
-white noise and from accelerometer white noise (exact and short-interval forms), from the
-turn-on biases (a random constant per run: the bias response to a 1-sigma bias is the
-1-sigma of the error), and the root-sum-square totals. Known constant biases
-(``gyro.bias.*``, ``accel.bias.*``) give deterministic errors, listed per channel and not
-part of the totals. Gauss-Markov and random-walk biases have no closed form here; they are
-noted, not counted (run ``sinsfmu simulate`` for their effect).
+At each requested time:
+
+1. every configured random source on its own, from the model (exact, any mode; see
+   :mod:`sinsfmu.error_budget`): 1-sigma attitude [deg], velocity [m/s] and position [m]
+   errors per north, east, down axis, and the total, which is the 1-sigma of the whole
+   model (the FMU's ``sigma.*``: the rows add in quadrature to it);
+2. the deterministic (mean) errors of the known biases and of the initial errors, signed,
+   not in the total;
+3. the horizontal position figures of the total: DRMS (the FMU's
+   ``sigma.position.horizontal``), 2DRMS, CEP (50 %) and the 1-sigma ellipse;
+4. the paper's closed forms for one horizontal Schuler channel (eqs. 1-12: white noise
+   exact and short-interval, turn-on biases), which the model rows equal in mode 1.
 """
 
 from __future__ import annotations
@@ -15,127 +20,178 @@ import math
 from dataclasses import dataclass
 from typing import Any
 
-from .budget import (
-    ChannelValues,
-    accel_noise_sigma,
-    bias_response,
-    gyro_noise_sigma,
-    root_sum_square,
-)
+import numpy as np
+
+from .budget import ChannelValues, accel_noise_sigma, bias_response, gyro_noise_sigma
+from .error_budget import AXES, QUANTITIES, SOURCES, ErrorBudget, error_budget
 from .params import SinsParameters
 
 UNITS = {"attitude": "deg", "velocity": "m/s", "position": "m"}
-ROW_LABELS = {
+PAPER_ROW_LABELS = {
     "gyro_noise_exact": "gyro noise, exact (eqs. 1-3)",
     "gyro_noise_short": "gyro noise, short interval (eqs. 7-9)",
     "accel_noise_exact": "accel noise, exact (eqs. 4-6)",
     "accel_noise_short": "accel noise, short interval (eqs. 7-9)",
     "gyro_turn_on_bias": "gyro turn-on bias (eqs. 10-12)",
     "accel_turn_on_bias": "accel turn-on bias (eqs. 10-12)",
-    "total_exact": "RSS total, exact forms",
-    "total_short": "RSS total, short forms",
-    "known_bias_north": "known bias, north channel (-phi_E, dv_N, dp_N)",
-    "known_bias_east": "known bias, east channel (phi_N, dv_E, dp_E)",
+}
+HORIZONTAL_LABELS = {
+    "drms": "DRMS",
+    "2drms": "2DRMS",
+    "cep50": "CEP (50 %)",
+    "semi_major": "1-sigma ellipse semi-major",
+    "semi_minor": "semi-minor",
 }
 
 
 @dataclass(frozen=True)
 class BudgetRow:
-    """One row: attitude [deg], velocity [m/s], position [m]."""
+    """One paper-form row: attitude [deg], velocity [m/s], position [m]."""
 
     attitude: float
     velocity: float
     position: float
 
     @classmethod
-    def of(cls, values: ChannelValues, magnitude: bool = True) -> BudgetRow:
-        a, v, p = float(values.attitude), float(values.velocity), float(values.position)
-        if magnitude:
-            a, v, p = abs(a), abs(v), abs(p)
+    def of(cls, values: ChannelValues) -> BudgetRow:
+        a, v, p = (abs(float(x)) for x in (values.attitude, values.velocity, values.position))
         return cls(math.degrees(a), v, p)
 
     def as_dict(self) -> dict[str, float]:
         return {"attitude": self.attitude, "velocity": self.velocity, "position": self.position}
 
 
-def budget_at(params: SinsParameters, t: float) -> dict[str, BudgetRow]:
-    """The budget rows at time ``t`` [s] for ``params`` (its g and radius are used)."""
+def paper_rows(params: SinsParameters, t: float) -> dict[str, BudgetRow]:
+    """The paper's closed forms of one horizontal channel at ``t`` [s] (its g and R)."""
     g, radius = params.earth.g, params.earth.radius
-    gyro_exact = gyro_noise_sigma(params.gyro.arw, t, g, radius, exact=True)
-    gyro_short = gyro_noise_sigma(params.gyro.arw, t, g, radius, exact=False)
-    accel_exact = accel_noise_sigma(params.accel.vrw, t, g, radius, exact=True)
-    accel_short = accel_noise_sigma(params.accel.vrw, t, g, radius, exact=False)
-    gyro_bias = bias_response(params.gyro.turn_on_bias_sigma, 0.0, t, g, radius)
-    accel_bias = bias_response(0.0, params.accel.turn_on_bias_sigma, t, g, radius)
-    rows = {
-        "gyro_noise_exact": BudgetRow.of(gyro_exact),
-        "gyro_noise_short": BudgetRow.of(gyro_short),
-        "accel_noise_exact": BudgetRow.of(accel_exact),
-        "accel_noise_short": BudgetRow.of(accel_short),
-        "gyro_turn_on_bias": BudgetRow.of(gyro_bias),
-        "accel_turn_on_bias": BudgetRow.of(accel_bias),
-        "total_exact": BudgetRow.of(
-            root_sum_square(gyro_exact, accel_exact, gyro_bias, accel_bias)
+    return {
+        "gyro_noise_exact": BudgetRow.of(gyro_noise_sigma(params.gyro.arw, t, g, radius)),
+        "gyro_noise_short": BudgetRow.of(
+            gyro_noise_sigma(params.gyro.arw, t, g, radius, exact=False)
         ),
-        "total_short": BudgetRow.of(
-            root_sum_square(gyro_short, accel_short, gyro_bias, accel_bias)
+        "accel_noise_exact": BudgetRow.of(accel_noise_sigma(params.accel.vrw, t, g, radius)),
+        "accel_noise_short": BudgetRow.of(
+            accel_noise_sigma(params.accel.vrw, t, g, radius, exact=False)
+        ),
+        "gyro_turn_on_bias": BudgetRow.of(
+            bias_response(params.gyro.turn_on_bias_sigma, 0.0, t, g, radius)
+        ),
+        "accel_turn_on_bias": BudgetRow.of(
+            bias_response(0.0, params.accel.turn_on_bias_sigma, t, g, radius)
         ),
     }
-    gb, ab = params.gyro.bias, params.accel.bias
-    if any(gb.as_tuple()) or any(ab.as_tuple()):
-        # Paper channel a, V, X: north a = -phi_E, dw = eps_y, da = da_x;
-        # east a = phi_N, dw = -eps_x, da = da_y (DESIGN 3.1).
-        north = bias_response(gb.y, ab.x, t, g, radius)
-        east = bias_response(-gb.x, ab.y, t, g, radius)
-        rows["known_bias_north"] = BudgetRow.of(north, magnitude=False)
-        rows["known_bias_east"] = BudgetRow.of(east, magnitude=False)
-    return rows
 
 
-def notes(params: SinsParameters) -> list[str]:
-    """What the closed-form budget leaves out for ``params``."""
-    out = []
-    if params.mode != 1:
-        out.append("mode is earth_rate: the table is the paper's Schuler model (mode 1)")
-    for name in (
-        "gyro.markov_bias_sigma",
-        "gyro.rate_random_walk",
-        "accel.markov_bias_sigma",
-        "accel.random_walk",
-    ):
-        if params.get(name):
-            out.append(f"{name} is not in the closed-form budget (use sinsfmu simulate)")
+def _shown(errors: np.ndarray) -> dict[str, dict[str, float]]:
+    """Nine errors [SI] as {quantity: {axis: value}} in the table's units (deg for phi)."""
+    out: dict[str, dict[str, float]] = {}
+    for q, quantity in enumerate(QUANTITIES):
+        values = errors[3 * q : 3 * q + 3]
+        if quantity == "attitude":
+            values = np.degrees(values)
+        out[quantity] = {axis: float(v) for axis, v in zip(AXES, values, strict=True)}
     return out
 
 
-def budget_json(params: SinsParameters, times: list[float]) -> dict[str, Any]:
-    """The budget as a JSON-ready dict: units, parameters, and rows per time."""
+def notes(params: SinsParameters) -> list[str]:
+    """What a reader of the table should know about ``params``."""
+    out = []
+    if params.mode != 1:
+        out.append(
+            "mode is earth_rate: the paper's forms are the Schuler model's (mode 1); "
+            "the rows by source are this model's"
+        )
+    return out
+
+
+def _budget_json_at(params: SinsParameters, t: float) -> dict[str, Any]:
+    budget = error_budget(params, t)
     return {
-        "units": dict(UNITS),
-        "parameters": {k: (int(v) if isinstance(v, bool) else v) for k, v in params.flat().items()},
-        "notes": notes(params),
-        "budget": [
-            {"time": t, "rows": {k: r.as_dict() for k, r in budget_at(params, t).items()}}
-            for t in times
-        ],
+        "time": t,
+        "sources": {
+            name: {"label": SOURCES[name], **_shown(sigma)}
+            for name, sigma in budget.sources.items()
+        },
+        "total": _shown(budget.total),
+        "known_bias": _shown(budget.known_bias),
+        "initial_errors": _shown(budget.initial_errors),
+        "horizontal": budget.horizontal.as_dict(),
+        "paper_forms": {k: r.as_dict() for k, r in paper_rows(params, t).items()},
     }
 
 
+def budget_json(params: SinsParameters, times: list[float]) -> dict[str, Any]:
+    """The budget as a JSON-ready dict: units, parameters and, per time, every part."""
+    return {
+        "units": {**UNITS, "horizontal": "m"},
+        "parameters": {k: (int(v) if isinstance(v, bool) else v) for k, v in params.flat().items()},
+        "notes": notes(params),
+        "budget": [_budget_json_at(params, t) for t in times],
+    }
+
+
+_LABEL = 34
+_CELL = 11
+
+
+def _line(label: str, errors: np.ndarray) -> str:
+    shown = _shown(errors)
+    cells = "".join(f"{shown[q][a]:>{_CELL}.4g}" for q in QUANTITIES for a in AXES)
+    return f"{label:<{_LABEL}}{cells}"
+
+
+def _header() -> list[str]:
+    groups = "".join(f"{f'{q} [{UNITS[q]}]':^{3 * _CELL}}" for q in QUANTITIES)
+    axes = "".join(f"{a:>{_CELL}}" for _ in QUANTITIES for a in AXES)
+    return [f"{'':<{_LABEL}}{groups}", f"{'source':<{_LABEL}}{axes}"]
+
+
+def _budget_text_at(params: SinsParameters, t: float, budget: ErrorBudget) -> list[str]:
+    lines = ["", f"t = {t:g} s: 1-sigma by source (each on its own; exact, from the model)"]
+    lines += _header()
+    for name, sigma in budget.sources.items():
+        lines.append(_line(SOURCES[name], sigma))
+    lines.append(_line("total (the FMU's sigma.*)", budget.total))
+    if np.any(budget.known_bias) or np.any(budget.initial_errors):
+        lines.append("deterministic errors (mean, signed; not in the total):")
+        if np.any(budget.known_bias):
+            lines.append(_line("  known biases", budget.known_bias))
+        if np.any(budget.initial_errors):
+            lines.append(_line("  initial errors", budget.initial_errors))
+    figures = budget.horizontal.as_dict()
+    lines.append(
+        "horizontal position [m]: "
+        + ", ".join(f"{HORIZONTAL_LABELS[k]} {v:.5g}" for k, v in figures.items())
+    )
+    lines += [
+        f"the paper's forms, one horizontal channel (mode 1): {'attitude [deg]':>16}"
+        f"{'velocity [m/s]':>16}{'position [m]':>16}"
+    ]
+    configured = {
+        "gyro_noise_exact": params.gyro.arw,
+        "gyro_noise_short": params.gyro.arw,
+        "accel_noise_exact": params.accel.vrw,
+        "accel_noise_short": params.accel.vrw,
+        "gyro_turn_on_bias": params.gyro.turn_on_bias_sigma,
+        "accel_turn_on_bias": params.accel.turn_on_bias_sigma,
+    }
+    for key, row in paper_rows(params, t).items():
+        if not configured[key] > 0.0:
+            continue
+        lines.append(
+            f"  {PAPER_ROW_LABELS[key]:<50}"
+            f"{row.attitude:>16.5g}{row.velocity:>16.5g}{row.position:>16.5g}"
+        )
+    return lines
+
+
 def budget_text(params: SinsParameters, times: list[float]) -> str:
-    """The budget as a fixed-width table (5 significant digits, as the paper quotes)."""
-    width = 48
-    head = f"{'source':<{width}}{'attitude [deg]':>16}{'velocity [m/s]':>16}{'position [m]':>16}"
+    """The budget as fixed-width text, one block per time."""
     lines = [
-        "1-sigma errors of one horizontal Schuler channel "
-        f"(g = {params.earth.g:g} m/s2, R = {params.earth.radius:g} m, "
-        f"ARW = {params.gyro.arw:.6g} rad/s0.5, VRW = {params.accel.vrw:.6g} m/s1.5)"
+        f"SINS error budget (mode {params.mode}, vertical_channel {params.vertical_channel}, "
+        f"g = {params.earth.g:g} m/s2, R = {params.earth.radius:g} m)"
     ]
     for t in times:
-        lines += ["", f"t = {t:g} s", head]
-        for key, row in budget_at(params, t).items():
-            lines.append(
-                f"{ROW_LABELS[key]:<{width}}"
-                f"{row.attitude:>16.5g}{row.velocity:>16.5g}{row.position:>16.5g}"
-            )
+        lines += _budget_text_at(params, t, error_budget(params, t))
     lines += [f"note: {n}" for n in notes(params)]
     return "\n".join(lines)
