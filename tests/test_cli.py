@@ -508,7 +508,7 @@ def test_montecarlo_without_a_scheduler_is_an_error(
         (["--stop", "180", "--step", "1000"], ["step (1000 s)", "longer", "stop time (180 s)"]),
         (["--stop", "0"], ["> 0"]),
         (["--stop", "2e6", "--step", "0.01"], ["2e+08", "--yes"]),
-        (["--preset", "paper-mems", "--preset", "navigation-grade"], ["--preset given 2 times"]),
+        (["--preset", "paper-mems", "--preset", "tactical"], ["--preset given 2 times"]),
         (["--record-every", "0", "--csv", "x.csv"], ["--record-every must be >= 1"]),
     ],
     ids=["step-beyond-stop", "zero-stop", "huge-run", "two-presets", "record-every"],

@@ -155,3 +155,17 @@ def test_error_covariance_does_not_depend_on_how_time_is_split() -> None:
     np.testing.assert_allclose(
         error_covariance(params, 600.0), stepper.error_covariance(), rtol=1e-9, atol=1e-300
     )
+
+
+def test_a_long_horizon_with_a_short_correlation_time_stays_exact() -> None:
+    """3600 s with tau = 100 s: one Van Loan step gives negative variances; doubling not."""
+    from sinsfmu.presets import PRESETS
+    from sinsfmu.stepper import Stepper
+
+    params = PRESETS["industrial-mems"].parameters()
+    stepper = Stepper(params.with_values(noise_enabled=False))
+    for _ in range(360):
+        stepper.step(10.0)
+    np.testing.assert_allclose(
+        error_covariance(params, 3600.0), stepper.error_covariance(), rtol=1e-8, atol=1e-300
+    )

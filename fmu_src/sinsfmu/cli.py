@@ -14,7 +14,7 @@ import os
 import sys
 from collections.abc import Sequence
 from pathlib import Path
-from typing import TYPE_CHECKING
+from typing import TYPE_CHECKING, Any
 
 from . import __version__
 from .simulate import CONFIRM_STEPS
@@ -214,6 +214,58 @@ def _cmd_montecarlo(args: argparse.Namespace) -> int:
     return 0
 
 
+def _configurations(args: argparse.Namespace) -> list[Any]:
+    """The IMUs to compare: each --preset, with --set on all and --set-a/--set-b on the
+    first/second; one preset and --set-b compares the preset with a changed copy."""
+    from .compare import Configuration
+    from .setting import parse_settings, resolve_parameters
+
+    names: list[str | None] = list(args.preset or [])
+    if len(names) == 1 and args.set_b:
+        names.append(names[0])
+    if len(names) < 2:
+        raise ValueError(
+            "compare needs two or more IMUs: --preset A --preset B, or one --preset and --set-b"
+        )
+    configurations = []
+    for k, name in enumerate(names):
+        own = (args.set_a, args.set_b)[k] if k < 2 else []
+        settings = parse_settings([*args.set, *own])
+        if settings.inputs:
+            raise ValueError(
+                f"compare takes parameters only, not the inputs {', '.join(settings.inputs)}"
+            )
+        label = name or "defaults"
+        if own:
+            label += " (" + ", ".join(own) + ")"
+        configurations.append(Configuration(label, resolve_parameters(name, settings)))
+    return configurations
+
+
+def _cmd_compare(args: argparse.Namespace) -> int:
+    from .compare import comparison_json, comparison_text, growth
+
+    try:
+        configurations = _configurations(args)
+        if any(not t > 0.0 for t in args.time):
+            raise ValueError(f"--time values must be > 0 s, got {args.time}")
+        _check_output(args.plot, "--plot", ".png")
+    except (ValueError, KeyError) as exc:
+        return _error(exc)
+    if args.json:
+        print(json.dumps(comparison_json(configurations, args.time), indent=2))
+    else:
+        print(comparison_text(configurations, args.time))
+    if args.plot:
+        from .plotting import plot_comparison
+
+        horizon = max(args.time)
+        growths = {c.label: growth(c.params, horizon) for c in configurations}
+        plot_comparison(growths, args.plot, f"IMUs compared up to {horizon:g} s")
+        print(f"plot: {args.plot}")
+    return 0
+
+
 def _cmd_presets(args: argparse.Namespace) -> int:
     from .display import format_value
     from .presets import PRESETS
@@ -296,6 +348,25 @@ def make_parser() -> argparse.ArgumentParser:
     )
     budget.add_argument("--json", action="store_true", help="print JSON instead of a table")
     budget.set_defaults(handler=_cmd_budget)
+
+    compare = commands.add_parser("compare", help="IMUs side by side: budget totals and a plot")
+    _add_model_options(compare)
+    for letter, which in (("a", "first"), ("b", "second")):
+        compare.add_argument(
+            f"--set-{letter}",
+            action="append",
+            default=[],
+            metavar="NAME=VALUE",
+            help=f"a setting for the {which} IMU only (repeatable)",
+        )
+    compare.add_argument(
+        "--time", type=float, nargs="+", required=True, metavar="T", help="times [s]"
+    )
+    compare.add_argument("--json", action="store_true", help="print JSON instead of a table")
+    compare.add_argument(
+        "--plot", type=Path, default=None, help="PNG: 1-sigma growth, log-log, to max(T)"
+    )
+    compare.set_defaults(handler=_cmd_compare)
 
     mc = commands.add_parser("montecarlo", help="ensemble of FMU runs on dask.distributed")
     mc.add_argument("--runs", type=int, required=True, help="number of runs (seeds)")

@@ -3,8 +3,9 @@
 The model is linear and its random sources are independent, so the covariance P(t) of
 the whole model is the sum of the covariances of runs with one source on at a time; each
 source's row is the 1-sigma of such a run, and the rows add in quadrature to the total,
-which is the FMU's ``sigma.*``. Each P(t) is one exact discretisation over [0, t]
-(``P(t) = Phi(t) P0 Phi(t)^T + Qd(t)``, :mod:`sinsfmu.discretize`), so no step size enters.
+which is the FMU's ``sigma.*``. Each P(t) is the exact discretisation over [0, t]
+(``P(t) = Phi(t) P0 Phi(t)^T + Qd(t)``, :mod:`sinsfmu.discretize`, reached by doubling
+for long t), so no step size enters.
 The deterministic errors (known biases, initial errors) are the mean of the error; they
 are not in the 1-sigma total.
 
@@ -13,13 +14,14 @@ Units: attitude phi [rad], velocity [m/s], position [m], per north, east, down a
 
 from __future__ import annotations
 
+import math
 from dataclasses import dataclass
 
 import numpy as np
 
 from .discretize import discretise
 from .horizontal import HorizontalAccuracy, horizontal_accuracy
-from .model import build_system
+from .model import LinearSystem, build_system
 from .params import SinsParameters, validate
 
 SOURCES: dict[str, str] = {
@@ -77,6 +79,29 @@ def only(params: SinsParameters, source: str | None) -> SinsParameters:
     return alone
 
 
+LONGEST_STEP = 60.0
+"""Longest step [s] discretised at once: longer spans are reached by doubling."""
+
+
+def _over(system: LinearSystem, t: float) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+    """(Phi, Gamma, Qd) over ``t`` [s] > 0: one exact step of ``t / 2^k``, doubled k times.
+
+    Van Loan's exponential grows like exp(t / tau) in its -F block for a state decaying with
+    time constant tau, so one step of hours loses Qd to cancellation (measured: negative
+    variances at t = 3600 s with tau = 100 s). Doubling, ``Qd(2h) = Phi Qd Phi^T + Qd``,
+    ``Gamma(2h) = Phi Gamma + Gamma``, ``Phi(2h) = Phi^2``, is exact and stays accurate.
+    """
+    decay = max([1.0 / LONGEST_STEP, *(-np.diag(system.F))])
+    k = max(0, math.ceil(math.log2(t * decay))) if t * decay > 1.0 else 0
+    d = discretise(system, t / 2.0**k)
+    phi, gamma, qd = d.phi, d.gamma, d.qd
+    for _ in range(k):
+        qd = phi @ qd @ phi.T + qd
+        gamma = phi @ gamma + gamma
+        phi = phi @ phi
+    return phi, gamma, 0.5 * (qd + qd.T)
+
+
 def _covariance_and_mean(params: SinsParameters, t: float) -> tuple[np.ndarray, np.ndarray]:
     """(9x9 covariance, 9 means) of the navigation errors at ``t`` [s], the known biases on."""
     system = build_system(params)
@@ -84,10 +109,10 @@ def _covariance_and_mean(params: SinsParameters, t: float) -> tuple[np.ndarray, 
     if t == 0.0:
         p, mean = p0, system.initial_mean
     else:
-        d = discretise(system, t)
-        p = d.phi @ p0 @ d.phi.T + d.qd
+        phi, gamma, qd = _over(system, t)
+        p = phi @ p0 @ phi.T + qd
         u = np.array([params.get(name) for name in KNOWN_BIASES], dtype=float)
-        mean = d.phi @ system.initial_mean + d.gamma @ u
+        mean = phi @ system.initial_mean + gamma @ u
     kept = np.flatnonzero(system.error_index >= 0)
     index = system.error_index[kept]
     cov, mu = np.zeros((9, 9)), np.zeros(9)

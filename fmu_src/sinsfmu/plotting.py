@@ -191,3 +191,52 @@ def plot_sigma_comparison(
     """Write :func:`sigma_comparison_figure` to the PNG file ``path``."""
     plt, fig = sigma_comparison_figure(time, sample, predicted, params, heading, runs)
     return _finish(plt, fig, path)
+
+
+def comparison_figure(
+    growths: dict[str, dict[str, np.ndarray]], heading: str = "", caption: str = ""
+) -> tuple[Any, Any]:
+    """(pyplot, figure): the 1-sigma growth of several IMUs on log-log axes.
+
+    ``growths`` maps an IMU's label to :func:`sinsfmu.compare.growth` of it. Panels:
+    attitude (tilt north solid, heading dashed) [deg], horizontal velocity RMS [m/s] and
+    horizontal position DRMS [m], each IMU in its own colour, one legend.
+    """
+    plt = _pyplot()
+    fig, panels = plt.subplots(1, 3, figsize=(15, 5.2))
+    colours = plt.rcParams["axes.prop_cycle"].by_key()["color"]
+    for k, (label, g) in enumerate(growths.items()):
+        colour = colours[k % len(colours)]
+        t = g["time"]
+        panels[0].loglog(t, g["attitude.north"], color=colour, label=f"{label}")
+        panels[0].loglog(t, g["attitude.down"], color=colour, ls="--")
+        panels[1].loglog(t, g["velocity.horizontal"], color=colour)
+        panels[2].loglog(t, g["position.horizontal"], color=colour)
+    titles = (
+        "attitude 1σ [deg]: tilt north (solid), heading (dashed)",
+        "horizontal velocity RMS [m/s]",
+        "horizontal position DRMS [m]",
+    )
+    for ax, title in zip(panels, titles, strict=True):
+        ax.set_title(title, fontsize=10)
+        ax.set_xlabel("time [s]")
+        ax.grid(True, which="both", alpha=0.3)
+    fig.suptitle(heading or "IMUs compared: 1-sigma growth", fontsize=11)
+    if caption:
+        fig.text(0.5, 0.01, caption, ha="center", va="bottom", fontsize=8)
+    _legend(fig)
+    return plt, fig
+
+
+def plot_comparison(
+    growths: dict[str, dict[str, np.ndarray]],
+    path: Path | str,
+    heading: str = "",
+    caption: str = "",
+) -> Path:
+    """Write :func:`comparison_figure` to the PNG file ``path``."""
+    plt, fig = comparison_figure(growths, heading, caption)
+    fig.tight_layout(rect=(0.0, 0.05, 1.0, 0.9))
+    fig.savefig(path, dpi=100, format="png")
+    plt.close(fig)
+    return Path(path)
