@@ -50,9 +50,10 @@ def main(argv: list[str] | None = None) -> int:
     params = SinsParameters()  # the paper's MEMS gyro and ADIS16003 accelerometer
     print(f"{args.runs} runs of {fmu} on {args.workers} workers, {args.stop:g} s each")
     dataset = run_montecarlo(
-        fmu,
         params,
         args.runs,
+        engine="fmu",
+        fmu=fmu,
         stop=args.stop,
         step=args.step,
         seed0=args.seed0,

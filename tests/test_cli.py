@@ -574,3 +574,34 @@ def test_csv_thinned_and_in_display_units(fmu_path: Path, tmp_path: Path) -> Non
     np.testing.assert_allclose(shown[:, phi], np.degrees(si[rows, phi]), rtol=1e-12)
     rate = header_si.index("gyro.total_error.x [rad/s]")
     assert header_shown[rate] == "gyro.total_error.x [deg/h]"
+
+
+def test_montecarlo_engines_give_the_same_runs(fmu_path: Path, tmp_path: Path) -> None:
+    """The default (ensemble) engine's runs are the FMU's runs of the same seeds."""
+    import xarray as xr
+
+    common = ["montecarlo", "--runs", "6", "--stop", "3", "--step", "0.1", "--seed0", "40"]
+    common += ["--workers", "1", "--set", "gyro.turn_on_bias_sigma=5deg/h"]
+    common += ["--set", "gyro.bias_input.x=1e-6", "--record-every", "4"]
+    ensemble, fmu = tmp_path / "ensemble.nc", tmp_path / "fmu.nc"
+    done = run_cli(*common, "--out", str(ensemble), timeout=300.0)
+    assert done.returncode == 0, done.stderr
+    assert "engine ensemble; recording every 4-th step and the last (9 times" in done.stdout
+    done = run_cli(*common, "--engine", "fmu", "--fmu", str(fmu_path), "--out", str(fmu))
+    assert done.returncode == 0, done.stderr
+    with xr.open_dataset(ensemble, engine="h5netcdf") as a, xr.open_dataset(fmu) as b:
+        assert a.attrs["engine"] == "ensemble" and b.attrs["engine"] == "fmu"
+        np.testing.assert_array_equal(a["time"].values, b["time"].values)
+        assert a["time"].values[-1] == pytest.approx(3.0)  # the last step is recorded
+        for name in OUTPUT_NAMES:
+            want = b[name].values
+            scale = max(float(np.max(np.abs(want))), 1e-300)
+            np.testing.assert_allclose(a[name].values, want, rtol=0, atol=1e-12 * scale)
+
+
+def test_montecarlo_fmu_file_needs_the_fmu_engine(
+    fmu_path: Path, capsys: pytest.CaptureFixture[str]
+) -> None:
+    args = ["montecarlo", "--runs", "4", "--engine", "ensemble", "--fmu", str(fmu_path)]
+    assert cli.main(args) == 1
+    assert "--engine fmu" in capsys.readouterr().err

@@ -156,31 +156,47 @@ def _cmd_montecarlo(args: argparse.Namespace) -> int:
         check_runs,
         check_whole_steps,
         checks_text,
+        record_every_for,
         require_netcdf_writer,
         run_montecarlo,
         sigma_checks,
         write_netcdf,
     )
-    from .simulate import ensure_fmu
+    from .seeded_ensemble import recorded_steps
+    from .simulate import ensure_fmu, steps_of
 
+    engine = args.engine or ("fmu" if args.fmu else "ensemble")
     try:
         params, inputs = _parameters(args)
         check_runs(args.runs, args.seed0)
         if args.workers < 1:
             raise ValueError(f"--workers must be >= 1, got {args.workers}")
+        if args.fmu and engine != "fmu":
+            raise ValueError("--fmu runs the FMU itself: it needs --engine fmu")
         check_whole_steps(args.stop, args.step)
+        every = args.record_every or record_every_for(args.stop, args.step)
+        if every < 1:
+            raise ValueError(f"--record-every must be >= 1, got {args.record_every}")
         _check_output(args.out, "--out", ".nc")
         _check_output(args.plot, "--plot", ".png")
         if args.out:
             require_netcdf_writer()
-        fmu = ensure_fmu(args.fmu)
+        fmu = ensure_fmu(args.fmu) if engine == "fmu" else None
     except (ValueError, KeyError, FileNotFoundError, RuntimeError) as exc:
         return _error(exc)
+    n_steps = steps_of(args.stop, args.step)
+    print(
+        f"{args.runs} runs x {n_steps} steps of {args.step:g} s, engine {engine}; recording "
+        f"every {every}-th step and the last ({recorded_steps(n_steps, every).size} times "
+        "per run; --record-every K to change)"
+    )
     try:
         dataset = run_montecarlo(
-            fmu,
             params,
             args.runs,
+            engine=engine,
+            fmu=fmu,
+            record_every=every,
             stop=args.stop,
             step=args.step,
             seed0=args.seed0,
@@ -206,7 +222,7 @@ def _cmd_montecarlo(args: argparse.Namespace) -> int:
             predicted_sigma(dataset),
             params,
             args.plot,
-            f"SinsErrors FMU Monte Carlo: {args.runs} runs, seeds {args.seed0}.."
+            f"SinsErrors Monte Carlo ({engine}): {args.runs} runs, seeds {args.seed0}.."
             f"{args.seed0 + args.runs - 1}, step {args.step:g} s",
             runs=args.runs,
         )
@@ -368,15 +384,31 @@ def make_parser() -> argparse.ArgumentParser:
     )
     compare.set_defaults(handler=_cmd_compare)
 
-    mc = commands.add_parser("montecarlo", help="ensemble of FMU runs on dask.distributed")
+    mc = commands.add_parser(
+        "montecarlo", help="ensemble of the FMU's runs (one per seed) on dask.distributed"
+    )
     mc.add_argument("--runs", type=int, required=True, help="number of runs (seeds)")
     where = mc.add_mutually_exclusive_group()
     where.add_argument("--workers", type=int, default=2, help="LocalCluster worker processes")
     where.add_argument("--scheduler", default=None, help="address of a dask scheduler")
-    mc.add_argument("--fmu", type=Path, default=None, help=fmu_help)
+    mc.add_argument(
+        "--engine",
+        choices=("ensemble", "fmu"),
+        default=None,
+        help="ensemble: all runs of a chunk at once, each the FMU's path for its seed "
+        "(default); fmu: the real FMU through FMPy, run by run (default with --fmu)",
+    )
+    mc.add_argument("--fmu", type=Path, default=None, help="FMU file for --engine fmu")
     _add_model_options(mc)
     mc.add_argument("--stop", type=float, default=180.0, help="stop time [s] (180)")
-    mc.add_argument("--step", type=float, default=0.1, help="communication step [s] (0.1)")
+    mc.add_argument("--step", type=float, default=0.01, help="communication step [s] (0.01)")
+    mc.add_argument(
+        "--record-every",
+        type=int,
+        default=None,
+        metavar="K",
+        help="record every K-th step and the last (default: about 200 times per run)",
+    )
     mc.add_argument("--seed0", type=int, default=1, help="seed of run 0; run i uses seed0 + i")
     mc.add_argument("--plot", type=Path, default=None, help="PNG: sample vs predicted sigma")
     mc.add_argument("--out", type=Path, default=None, help="NetCDF file (h5netcdf)")

@@ -1,10 +1,18 @@
-"""Monte Carlo of the real FMU on dask.distributed: run i is ``fmpy.simulate_fmu`` with
-``seed = seed0 + i``, so every run is reproducible from its seed alone.
+"""Monte Carlo on dask.distributed: run i is the FMU's run with ``seed = seed0 + i``, so
+every run of a study is reproducible, in any importer, from its seed alone.
 
-The FMU's bytes are scattered to the workers once; each worker process extracts them once
-(cached by content hash) and simulates from the extracted directory. Results are collected
-into an :mod:`xarray` Dataset with dims ``(run, time)``. dask, xarray and tqdm are imported
-inside the functions.
+Two engines give the same runs (to rounding, about 1e-13 of each output's range):
+
+- ``ensemble`` (default): :func:`sinsfmu.seeded_ensemble.run_seeded_ensemble`, the runs
+  split into chunks over the workers, each chunk all its runs at once with the FMU's own
+  random streams; about as fast per run as the library's vectorised ensemble;
+- ``fmu``: ``fmpy.simulate_fmu`` of the real FMU (Python or native) per run, to check the
+  FMU itself. The FMU's bytes are scattered to the workers once; each worker process
+  extracts them once (cached by content hash).
+
+Results are collected into an :mod:`xarray` Dataset with dims ``(run, time)``, recorded at
+t = 0, every K-th step and the last step. dask, xarray and tqdm are imported inside the
+functions.
 """
 
 from __future__ import annotations
@@ -22,6 +30,7 @@ from typing import Any
 import numpy as np
 
 from .params import SEED_MAX, SinsParameters
+from .seeded_ensemble import recorded_steps
 from .simulate import is_whole_number_of_steps, start_values, steps_of
 from .stepper import OUTPUT_NAMES
 from .variables import BY_NAME
@@ -55,6 +64,11 @@ def _extracted_fmu(fmu_bytes: bytes) -> str:
     return _EXTRACTED[key]
 
 
+ENGINES = ("ensemble", "fmu")
+MAX_RECORDED_TIMES = 200
+"""Default number of recorded times per run (every step of 1000 runs would be gigabytes)."""
+
+
 def run_seed(
     fmu_bytes: bytes,
     values: dict[str, Any],
@@ -63,9 +77,9 @@ def run_seed(
     record_every: int,
     seed: int,
 ) -> np.ndarray:
-    """One run: outputs (:data:`OUTPUT_NAMES` order) at every ``record_every``-th step.
+    """One FMU run: outputs (:data:`OUTPUT_NAMES` order) at the recorded steps.
 
-    Returns an array (n_times, n_outputs) [SI]; times are ``k * record_every * step`` [s].
+    Returns an array (n_times, n_outputs) [SI] at :func:`recorded_steps`.
     """
     import fmpy
 
@@ -78,8 +92,35 @@ def run_seed(
         start_values={**values, "seed": int(seed)},
         output=list(OUTPUT_NAMES),
     )
-    rows = result[::record_every]
+    rows = result[recorded_steps(n_steps, record_every)]
     return np.column_stack([np.asarray(rows[name], dtype=float) for name in OUTPUT_NAMES])
+
+
+def run_chunk(
+    flat: dict[str, Any],
+    seeds: list[int],
+    stop: float,
+    step: float,
+    record_every: int,
+    inputs: dict[str, float],
+) -> np.ndarray:
+    """The seeded ensemble of ``seeds``: (runs, n_times, n_outputs) [SI] at the recorded
+    steps (a Dask task: the parameters travel as ``SinsParameters.flat()``)."""
+    from .seeded_ensemble import run_seeded_ensemble
+
+    params = SinsParameters.from_flat(flat)
+    n_steps = steps_of(stop, step)
+    return run_seeded_ensemble(
+        params, seeds, step, n_steps, record_every=record_every, inputs=inputs
+    )
+
+
+def chunks_of(seeds: list[int], workers: int, per_chunk: int = 100) -> list[list[int]]:
+    """Seeds split into chunks: at least two per worker, at most ``per_chunk`` runs each."""
+    count = max(2 * workers, math.ceil(len(seeds) / per_chunk))
+    count = min(count, len(seeds))
+    size = math.ceil(len(seeds) / count)
+    return [seeds[i : i + size] for i in range(0, len(seeds), size)]
 
 
 def check_whole_steps(stop: float, step: float) -> None:
@@ -106,7 +147,7 @@ def check_runs(runs: int, seed0: int) -> None:
         )
 
 
-def record_every_for(stop: float, step: float, max_samples: int = 200) -> int:
+def record_every_for(stop: float, step: float, max_samples: int = MAX_RECORDED_TIMES) -> int:
     """Record every k-th step so that a run keeps at most about ``max_samples`` times."""
     return max(1, math.ceil(steps_of(stop, step) / max_samples))
 
@@ -177,12 +218,13 @@ def _client(workers: int | None, scheduler: str | None) -> tuple[Any, Any]:
 
 
 def run_montecarlo(
-    fmu: Path | str,
     params: SinsParameters,
     runs: int,
     *,
+    engine: str = "ensemble",
+    fmu: Path | str | None = None,
     stop: float = 180.0,
-    step: float = 0.1,
+    step: float = 0.01,
     seed0: int = 1,
     inputs: dict[str, float] | None = None,
     workers: int | None = None,
@@ -190,68 +232,91 @@ def run_montecarlo(
     record_every: int | None = None,
     progress: bool = True,
 ) -> Any:
-    """``runs`` FMU runs with seeds ``seed0 .. seed0 + runs - 1``; an xarray Dataset.
+    """``runs`` runs with seeds ``seed0 .. seed0 + runs - 1``; an xarray Dataset.
 
     Parameters
     ----------
-    fmu
-        The FMU file; its bytes are sent to the workers.
     params
         Parameters of every run (its ``seed`` is replaced by each run's seed).
+    engine
+        ``"ensemble"`` (the seeded ensemble, in chunks of runs) or ``"fmu"`` (``fmu``
+        through FMPy, run by run); the same runs either way.
+    fmu
+        The FMU file of the ``fmu`` engine; its bytes are sent to the workers.
     inputs
         Constant FMU inputs [SI] by name (stored as ``input:<name>`` attributes).
     stop, step
-        Stop time and communication step [s].
+        Stop time and communication step [s]; the stop a whole number of steps.
     workers
         Worker processes of the LocalCluster (default 2; one thread each).
     scheduler
         Address of a running dask scheduler instead of a LocalCluster.
     record_every
-        Keep every k-th step (default: at most about 200 times per run).
+        Keep every k-th step, t = 0 and the last step (default: about
+        :data:`MAX_RECORDED_TIMES` times per run).
     """
     import xarray as xr
     from dask.distributed import as_completed
     from tqdm import tqdm
 
+    if engine not in ENGINES:
+        raise ValueError(f"engine must be one of {', '.join(ENGINES)}, got {engine!r}")
+    if engine == "fmu" and fmu is None:
+        raise ValueError("the fmu engine needs an FMU file (fmu=...)")
     check_runs(runs, seed0)
     check_whole_steps(stop, step)
     every = record_every or record_every_for(stop, step)
     n_steps = steps_of(stop, step)
-    values = start_values(params, inputs)
-    fmu_bytes = Path(fmu).read_bytes()
     seeds = [seed0 + i for i in range(runs)]
     client, cluster = _client(workers, scheduler)
     try:
-        shared = client.scatter(fmu_bytes, broadcast=True)
-        futures = client.map(
-            run_seed,
-            [shared] * runs,
-            [values] * runs,
-            [stop] * runs,
-            [step] * runs,
-            [every] * runs,
-            seeds,
-            pure=False,
-        )
+        if engine == "fmu":
+            assert fmu is not None
+            shared = client.scatter(Path(fmu).read_bytes(), broadcast=True)
+            values = start_values(params, inputs)
+            futures = client.map(
+                run_seed,
+                [shared] * runs,
+                [values] * runs,
+                [stop] * runs,
+                [step] * runs,
+                [every] * runs,
+                seeds,
+                pure=False,
+            )
+            sizes = [1] * runs
+        else:
+            n_workers = len(client.scheduler_info().get("workers", {})) or (workers or 2)
+            chunks = chunks_of(seeds, n_workers)
+            flat = params.flat()
+            futures = [
+                client.submit(
+                    run_chunk, flat, chunk, stop, step, every, dict(inputs or {}), pure=False
+                )
+                for chunk in chunks
+            ]
+            sizes = [len(chunk) for chunk in chunks]
         index = {f.key: i for i, f in enumerate(futures)}
-        results: list[np.ndarray | None] = [None] * runs
+        results: list[np.ndarray | None] = [None] * len(futures)
         bar = (
             tqdm(total=runs, desc="monte carlo", unit="run", file=sys.stderr, disable=None)
             if progress
             else None
         )
         for future in as_completed(futures):
-            results[index[future.key]] = future.result()
+            i = index[future.key]
+            results[i] = future.result()
             if bar is not None:
-                bar.update(1)
+                bar.update(sizes[i])
         if bar is not None:
             bar.close()
     finally:
         client.close()
         if cluster is not None:
             cluster.close()
-    data = np.stack([r for r in results if r is not None])  # (run, time, output)
-    time = np.arange(data.shape[1]) * every * step
+    parts = [r for r in results if r is not None]
+    data = np.stack(parts) if engine == "fmu" else np.concatenate(parts)  # (run, time, out)
+    time = recorded_steps(n_steps, every) * step
     variables = {
         name: (
             ("run", "time"),
@@ -274,6 +339,8 @@ def run_montecarlo(
         stop_time=n_steps * step,
         step_size=step,
         record_every=every,
+        recorded="t = 0, every record_every-th step and the last step",
+        engine=engine,
         seed0=seed0,
     )
     return xr.Dataset(

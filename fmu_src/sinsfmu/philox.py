@@ -76,7 +76,7 @@ if TYPE_CHECKING:
         | tuple[NDArray[np.uint64], NDArray[np.uint64], NDArray[np.uint64]]
     )
 
-__all__ = ["NormalBuffer", "PhiloxStream", "philox4x64_10"]
+__all__ = ["NormalBuffer", "PhiloxStream", "keyed_normals", "philox4x64_10"]
 
 _MASK64 = (1 << 64) - 1
 _M0 = 0xD2E7470EE14C6C93
@@ -461,24 +461,7 @@ class PhiloxStream:
         e, low = self._blocks(first, n)
         if self._uni.shape[2] != n:
             self._uni = np.empty((2, 2, n), dtype=np.float64)
-        rad = self._uni[0]  # u of words (0, 2): the u_{2k} of pairs 0 and 1
-        ang = self._uni[1]  # u of words (1, 3): the u_{2k+1} of pairs 0 and 1
-        for src, dst in ((e, rad), (low[::-1], ang)):
-            np.right_shift(src, _SH11, out=src)
-            np.add(src, _ONE, out=src)
-            np.multiply(src, _TWO_M53, out=dst)
-        np.log(rad, out=rad)
-        np.multiply(rad, -2.0, out=rad)
-        np.sqrt(rad, out=rad)
-        np.multiply(ang, _TAU, out=ang)
-        # dest viewed as (block, pair, cos/sin): dest[4b + 2p + q].
-        d = dest.reshape(n, 2, 2)
-        cos_part = d[:, :, 0].T  # shape (2, n), same layout as rad/ang
-        sin_part = d[:, :, 1].T
-        np.cos(ang, out=cos_part)
-        np.multiply(cos_part, rad, out=cos_part)
-        np.sin(ang, out=sin_part)
-        np.multiply(sin_part, rad, out=sin_part)
+        box_muller(e, low, self._uni, dest)
 
     def normals(self, start: int, count: int, out: np.ndarray | None = None) -> np.ndarray:
         """Standard normals ``N_start .. N_{start + count - 1}`` (Box-Muller).
@@ -537,6 +520,91 @@ class PhiloxStream:
             pos += take
             off = 0
         return result
+
+
+def box_muller(
+    e: NDArray[np.uint64],
+    low: NDArray[np.uint64],
+    work: NDArray[np.float64],
+    dest: NDArray[np.float64],
+) -> None:
+    """Write the ``4 n`` normals of ``n`` Philox blocks ``(E, L)`` into ``dest`` (4 n,).
+
+    ``(E, L)`` are (2, n) as :meth:`_Kernel.run` returns them (overwritten here);
+    ``work`` is a (2, 2, n) float64 scratch array. Pairs and order as in the module
+    docstring: normals ``4b, 4b+1`` from words ``(w0, w1)``, ``4b+2, 4b+3`` from ``(w2, w3)``.
+    """
+    n = e.shape[1]
+    rad = work[0]  # u of words (0, 2): the u_{2k} of pairs 0 and 1
+    ang = work[1]  # u of words (1, 3): the u_{2k+1} of pairs 0 and 1
+    for src, dst in ((e, rad), (low[::-1], ang)):
+        np.right_shift(src, _SH11, out=src)
+        np.add(src, _ONE, out=src)
+        np.multiply(src, _TWO_M53, out=dst)
+    np.log(rad, out=rad)
+    np.multiply(rad, -2.0, out=rad)
+    np.sqrt(rad, out=rad)
+    np.multiply(ang, _TAU, out=ang)
+    # dest viewed as (block, pair, cos/sin): dest[4b + 2p + q].
+    d = dest.reshape(n, 2, 2)
+    cos_part = d[:, :, 0].T  # shape (2, n), same layout as rad/ang
+    sin_part = d[:, :, 1].T
+    np.cos(ang, out=cos_part)
+    np.multiply(cos_part, rad, out=cos_part)
+    np.sin(ang, out=sin_part)
+    np.multiply(sin_part, rad, out=sin_part)
+
+
+def keyed_normals(seeds: NDArray[np.uint64], start: int, count: int) -> NDArray[np.float64]:
+    """Normals ``start .. start + count - 1`` of the stream of every seed, at once.
+
+    Row ``r`` equals ``PhiloxStream(seeds[r]).normals(start, count)``: the blocks of all
+    seeds go through one vectorised Philox pass (the round keys vary along the array), so
+    many short streams cost what one long stream does.
+
+    Parameters
+    ----------
+    seeds : numpy.ndarray
+        (R,) uint64 keys, each ``< 2**63``.
+    start, count : int
+        The normals' index range; ``start + count <= 2**62``.
+
+    Returns
+    -------
+    numpy.ndarray
+        (R, count) float64.
+    """
+    start, count = _check_range(start, count)
+    keys = np.asarray(seeds, dtype=np.uint64)
+    runs = keys.shape[0]
+    out = np.empty((runs, count), dtype=np.float64)
+    if count == 0 or runs == 0:
+        return out
+    b_first, b_end = start // 4, (start + count - 1) // 4 + 1
+    off = start - 4 * b_first  # normals of the first block to skip
+    per_pass = max(1, 4 * _CHUNK_BLOCKS // runs)  # blocks of each seed per pass
+    kernel = _Kernel((0, 0))
+    pos = 0
+    for b0 in range(b_first, b_end, per_pass):
+        n = min(per_pass, b_end - b0)
+        k0, k1 = np.repeat(keys, n), np.zeros(runs * n, dtype=np.uint64)
+        round_keys = []
+        for _ in range(_ROUNDS):
+            round_keys.append((k0.copy(), k1.copy()))
+            k0 += np.uint64(_W0)  # wraps mod 2**64, as the scalar keys do
+            k1 += np.uint64(_W1)
+        kernel.keys = round_keys
+        counters = np.tile(np.arange(b0 + 1, b0 + n + 1, dtype=np.uint64), runs)
+        zero = np.zeros_like(counters)
+        e, low = kernel.run(counters, zero, zero, zero)
+        normals = np.empty(4 * runs * n)
+        box_muller(e, low, np.empty((2, 2, runs * n)), normals)
+        block = normals.reshape(runs, 4 * n)
+        take = min(4 * n - off, count - pos)
+        out[:, pos : pos + take] = block[:, off : off + take]
+        pos += take
+        off = 0
+    return out
 
 
 class NormalBuffer:

@@ -159,19 +159,23 @@ def sigma_comparison_figure(
     plt, fig = _layout(heading or "Monte Carlo: sample vs predicted 1-sigma", params)
 
     def draw(ax: Any, quantity: str, error: str, axes: tuple[str, ...]) -> str:
+        shown = {
+            axis: to_display(f"sigma.{quantity}.{axis}", predicted[f"{quantity}.{axis}"])
+            for axis in axes
+        }
         for axis in axes:
-            key, name = f"{quantity}.{axis}", f"sigma.{quantity}.{axis}"
+            name = f"sigma.{quantity}.{axis}"
             colour = COLOURS[axis]
-            shown = to_display(name, predicted[key])
-            ax.plot(
-                time, to_display(name, sample[key]), color=colour, lw=1.2, label=f"{axis} sample"
-            )
-            ax.plot(time, shown, color=colour, lw=1.0, ls="--", label=f"{axis} predicted")
-            if band is not None:
-                label = f"99.9 % band of a {runs}-run sample"
-                ax.fill_between(
-                    time, band[0] * shown, band[1] * shown, color=colour, alpha=0.15, label=label
-                )
+            sampled = to_display(name, sample[f"{quantity}.{axis}"])
+            ax.plot(time, sampled, color=colour, lw=1.2, label=f"{axis} sample")
+            ax.plot(time, shown[axis], color=colour, lw=1.0, ls="--", label=f"{axis} predicted")
+        if band is not None:
+            label = f"99.9 % band of a {runs}-run sample"
+            shared = _shared(list(shown.values()))
+            for axis in axes[:1] if shared else axes:
+                colour = ENVELOPE if shared else COLOURS[axis]
+                lo, hi = band[0] * shown[axis], band[1] * shown[axis]
+                ax.fill_between(time, lo, hi, color=colour, alpha=0.15, lw=0, label=label)
         return typeset_unit(unit_label(f"sigma.{quantity}.{axes[0]}"))
 
     _each_panel(fig, draw)

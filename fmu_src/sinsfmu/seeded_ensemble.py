@@ -1,0 +1,120 @@
+"""Many runs of the FMU at once, each the FMU's own sample path for its seed.
+
+Where :func:`sinsfmu.ensemble.run_ensemble` draws from numpy's default generator (fast
+statistics, no run comparable with the FMU), this ensemble draws each run's normals from
+the FMU's stream of that run's seed in the FMU's order (DESIGN 3.5: the initial draws,
+then one normal per state per step), through :mod:`sinsfmu.ensemble_normals`, and steps
+all runs with the stepper's own transition ``z+ = [Phi Gamma S] [z; u; n]``. So run ``r``
+equals the FMU run with ``seed = seeds[r]`` (to rounding, about 1e-13 of each output's
+range), and any run of a study can be replayed in any importer from its seed alone.
+
+Outputs are the FMU's, in :data:`sinsfmu.stepper.OUTPUT_NAMES` order; the ``sigma.*``
+outputs are the same in every run (they come from a noise-free stepper run beside).
+"""
+
+from __future__ import annotations
+
+import math
+
+import numpy as np
+
+from .discretize import canonical_step
+from .ensemble_normals import normals_for_seeds
+from .params import SinsParameters
+from .stepper import _HORIZONTAL, _SIGMA, OUTPUT_NAMES, Stepper, _output_maps
+
+CHUNK_STEPS = 256
+"""Steps whose normals are drawn at a time (memory: runs x CHUNK_STEPS x states doubles)."""
+
+
+def recorded_steps(n_steps: int, record_every: int) -> np.ndarray:
+    """Step indices recorded: 0, K, 2K, ... and always the last step ``n_steps``."""
+    if record_every < 1:
+        raise ValueError(f"record_every must be >= 1, got {record_every}")
+    steps = np.arange(0, n_steps + 1, record_every)
+    return steps if steps[-1] == n_steps else np.append(steps, n_steps)
+
+
+def run_seeded_ensemble(
+    params: SinsParameters,
+    seeds: np.ndarray | list[int],
+    step: float,
+    n_steps: int,
+    *,
+    record_every: int = 1,
+    inputs: dict[str, float] | None = None,
+) -> np.ndarray:
+    """The FMU's outputs for every seed at the recorded steps: (runs, times, outputs).
+
+    Parameters
+    ----------
+    params
+        Parameters of every run (its ``seed`` is replaced by each run's seed).
+    seeds
+        The runs' seeds (``seed`` of the FMU), 0 .. 2**31 - 1.
+    step
+        Communication step [s], the same for every step.
+    n_steps
+        Number of steps.
+    record_every
+        Record every K-th step (and t = 0 and the last step, :func:`recorded_steps`).
+    inputs
+        Constant FMU inputs [SI] by name (``gyro.bias_input.x`` ...), held over the run.
+    """
+    keys = np.asarray(seeds, dtype=np.uint64)
+    runs = keys.shape[0]
+    recorded = recorded_steps(n_steps, record_every)
+    reference = Stepper(params.with_values(noise_enabled=False, seed=0))
+    system = reference.system
+    n = system.n_states
+    external = [0.0] * 6
+    for name, value in (inputs or {}).items():
+        sensor, kind, axis = name.split(".")
+        if kind not in ("bias_input", "noise_input") or not math.isfinite(value):
+            raise ValueError(f"{name}: not an FMU input, or not finite ({value!r})")
+        external[(0 if sensor == "gyro" else 3) + "xyz".index(axis)] += float(value)
+    reference.set_external(external)
+    known = np.array(params.gyro.bias.as_tuple() + params.accel.bias.as_tuple())
+    u = known + np.array(external)
+    h = canonical_step(step)
+    transition = reference.cache.get(h).transition
+    c, d = _output_maps(system)
+    v = np.zeros((2 * n + 6, runs))  # [z; u; n] of every run, one column a run
+    v[:n] = system.initial_mean[:, None]
+    v[n : n + 6] = u[:, None]
+    noisy = bool(params.noise_enabled)
+    random_init = np.flatnonzero(system.initial_sigma > 0.0)
+    position = 0
+    if noisy and random_init.size:
+        draws = normals_for_seeds(keys, 0, random_init.size).T
+        v[random_init] += system.initial_sigma[random_init, None] * draws
+        position = random_init.size
+
+    out = np.empty((runs, recorded.size, len(OUTPUT_NAMES)))
+    next_record = 0
+
+    def record(k: int) -> None:
+        linear = c @ v[:n] + (d @ u)[:, None]
+        out[:, k, :_HORIZONTAL] = linear.T
+        out[:, k, _HORIZONTAL] = np.hypot(linear[9], linear[10])
+        out[:, k, _SIGMA] = reference.outputs()[_SIGMA]
+
+    if recorded[0] == 0:
+        record(0)
+        next_record = 1
+    block = np.empty((0, n, runs))
+    for i in range(1, n_steps + 1):
+        j = (i - 1) % CHUNK_STEPS
+        if noisy and j == 0:
+            count = min(CHUNK_STEPS, n_steps - i + 1)
+            drawn = normals_for_seeds(keys, position, count * n)
+            block = np.ascontiguousarray(drawn.reshape(runs, count, n).transpose(1, 2, 0))
+            position += count * n
+        if noisy:
+            v[n + 6 :] = block[j]
+        v[:n] = transition @ v
+        reference.step(h)
+        if next_record < recorded.size and recorded[next_record] == i:
+            record(next_record)
+            next_record += 1
+    return out
