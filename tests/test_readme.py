@@ -47,3 +47,18 @@ def test_library_example_runs() -> None:
     exec(compile(example, "README.md", "exec"), namespace)  # noqa: S102 - our own README
     ensemble = namespace["ensemble"]
     assert ensemble.errors.shape[2] == 2000  # type: ignore[attr-defined]
+
+
+def _shell_examples() -> list[str]:
+    """Command lines the README shows: sh code-block lines and inline code with an option."""
+    lines = [line for block in _code_blocks("sh") for line in block.splitlines()]
+    inline = re.findall(r"`([^`\n]*--[a-z][^`\n]*)`", README)
+    return [line for line in lines + inline if line.strip()]
+
+
+def test_every_example_with_parentheses_is_quoted_for_the_shell() -> None:
+    examples = _shell_examples()
+    assert any("sqrt(h)" in line for line in examples)  # the check sees such examples
+    for line in examples:
+        unquoted = re.sub(r"'[^']*'|\"[^\"]*\"", "", line).split(" #")[0]  # no comment
+        assert "(" not in unquoted and ")" not in unquoted, line
