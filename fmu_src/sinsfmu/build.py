@@ -28,6 +28,7 @@ _BUNDLED = (
     "expm.py",
     "discretize.py",
     "covariance.py",
+    "fmu_state.py",
     "pythonfmu_exit.py",
     "philox.py",
     "stepper.py",

@@ -10,13 +10,20 @@ chunks"); any change in what the process allocated can flip it.
 
 The remedy here: when the FMU is first instantiated, add one reference to that count. At
 exit the static destructor then only decrements it (2 -> 1) and the destructor function's
-reset releases the state once, as its authors meant. Nothing is done unless the binary is
-the expected one: a Linux ELF whose symbol table has ``pyState`` as a 16-byte object, with
-both counts at 1 when we look. Python hosts exit the same way, a little later.
+reset releases the state once, as its authors meant. Python hosts exit the same way, a
+little later.
+
+Writing into another library's memory is safe only for the exact binary it was measured on,
+so nothing is done unless the binary is pythonfmu 0.7.0's ``libpythonfmu-export.so`` for
+linux64, byte for byte (:data:`PINNED_SIZE` bytes with CRC-32 :data:`PINNED_CRC32`), and
+then only if its symbol table has ``pyState`` as a 16-byte object with both counts at 1
+when we look. Any other binary (another pythonfmu version, a rebuild) is left alone: its
+exit behaves as pythonfmu made it.
 """
 
 from __future__ import annotations
 
+import binascii
 import ctypes
 import struct
 import sys
@@ -25,8 +32,25 @@ from pathlib import Path
 PYSTATE_SYMBOL = b"_ZN12_GLOBAL__N_17pyStateE"
 """The mangled name of ``(anonymous namespace)::pyState`` in pythonfmu's binary."""
 
+PINNED_VERSION = "0.7.0"
+PINNED_SIZE = 346272
+"""Size in bytes of pythonfmu 0.7.0's binaries/linux64/libpythonfmu-export.so."""
+PINNED_CRC32 = 0x1F4118FA
+"""Its CRC-32 (binascii.crc32)."""
+
 _SHT_SYMTAB = 2
 _held: set[str] = set()
+_not_pinned: set[str] = set()
+
+
+def is_pinned_binary(binary: Path) -> bool:
+    """True if ``binary`` is exactly the pythonfmu binary this work-around was measured on."""
+    try:
+        if binary.stat().st_size != PINNED_SIZE:
+            return False
+        return binascii.crc32(binary.read_bytes()) == PINNED_CRC32
+    except OSError:
+        return False
 
 
 def local_symbol(binary: Path, name: bytes) -> tuple[int, int] | None:
@@ -72,10 +96,14 @@ def _load_base(binary: Path) -> int | None:
 def hold_python_state(binary: Path) -> bool:
     """Add the one reference described above to ``binary``'s state; True if it was added.
 
-    Once per loaded binary; any unexpected layout leaves the binary untouched.
+    Once per loaded binary; any binary but the pinned one (:func:`is_pinned_binary`), and
+    any unexpected layout, leaves the binary untouched (nothing loaded, nothing written).
     """
     key = str(binary.resolve())
-    if key in _held or not sys.platform.startswith("linux") or not binary.is_file():
+    if key in _held or key in _not_pinned or not sys.platform.startswith("linux"):
+        return False
+    if not is_pinned_binary(binary):
+        _not_pinned.add(key)
         return False
     symbol = local_symbol(binary, PYSTATE_SYMBOL)
     base = _load_base(binary) if symbol is not None and symbol[1] == 16 else None

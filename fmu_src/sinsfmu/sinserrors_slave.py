@@ -5,30 +5,47 @@ this project: pythonfmu cannot load two FMUs whose scripts share one). The model
 bundled next to it in ``resources/sinsfmu`` and loaded from there under a private module
 name, so the FMU never picks up a different ``sinsfmu`` installed in the importer's Python.
 
-Error handling. pythonfmu 0.7 turns an exception raised in a slave method into fmi2Fatal,
-loses its text, and frees the Python instance on the spot; the importer's later
-fmi2Terminate or fmi2FreeInstance then touches the freed object (measured: FMPy segfaults in
-garbage collection, libcosim in fmi2Terminate). So no method here raises. Each failure is
-logged (fmi2Error, category logStatusError) with a message naming the variable and its
-allowed range, and reported through the one non-fatal failure status pythonfmu offers:
-doStep returns False (fmi2Discard), leaving the model state unchanged.
+What pythonfmu 0.7 lets a slave do. Its binary calls this class for fmi2SetupExperiment,
+fmi2Enter/ExitInitializationMode, fmi2DoStep, fmi2Terminate, fmi2Get/Set{Real,Integer,
+Boolean,String} and fmi2Get/SetFMUstate (and the class's two static (de)serializers);
+fmi2Reset builds a new Python instance (so a reset instance is a fresh one); the other
+functions never reach Python. The only statuses a method can cause are fmi2OK, fmi2Discard
+(doStep returning False) and fmi2Fatal (any exception: pythonfmu then loses its text and
+frees the Python instance on the spot; the importer's later fmi2Terminate or
+fmi2FreeInstance touches the freed object, measured: FMPy segfaults in garbage collection,
+libcosim in fmi2Terminate). So no method here raises, and fmi2Error cannot be returned.
 
+Error policy within that. Each failure is logged (fmi2Error, category logStatusError) with
+a message naming the function, the variable and its allowed range, and is also written to
+stderr (pythonfmu forwards log messages only when the importer turned logging on).
+
+- Life cycle: every function checks the instance's state against a mask of the states it
+  is allowed in (:data:`_ALLOWED`, after the Modelica Reference FMUs; the states are
+  Instantiated, InitializationMode, StepComplete, Terminated and Error). A call in a wrong
+  state, a set of a fixed parameter after initialisation, a set of an output or an unknown
+  value reference is an error: where a native FMU returns fmi2Error, this one logs it, does
+  nothing (a get returns the values in use), and enters the Error state, in which every
+  later doStep returns fmi2Discard with the message, until fmi2Reset. E.g. an
+  enterInitializationMode after stepping does not restart the run at t = 0.
 - A bad parameter is logged when initialisation ends; exitInitializationMode still returns
   OK (libcosim 0.11 aborts its own process when it fails) and every doStep then fails with
   the same message.
-- A NaN or infinite input, or a step size <= 0, fails that doStep.
-- A malformed or foreign FMU state is logged and refused by setFMUstate; every doStep then
-  fails until a good state is set.
-
-pythonfmu 0.7 passes log messages to the importer only when logging is on, so each error is
-also written to the process's stderr.
+- A NaN or infinite input, a step size <= 0, or a step whose result is not finite fails
+  that doStep (fmi2Discard), the model state left as it was before the step; the instance
+  stays in StepComplete, so the master may correct the input or the step and go on.
+- A malformed, corrupted or foreign FMU state (:mod:`sinsfmu.fmu_state`) is logged and
+  refused by setFMUstate; every doStep then fails until a good state is set.
+- Where the model cannot be loaded at all (the importer's Python lacks numpy), the instance
+  is still created, so that the importer gets a message instead of pythonfmu's NULL one: it
+  says what is missing, which interpreter looked and its sys.path; every call is refused and
+  doStep returns fmi2Discard.
 """
 
 from __future__ import annotations
 
 import datetime
+import enum
 import importlib.util
-import json
 import math
 import sys
 from pathlib import Path
@@ -39,8 +56,6 @@ from pythonfmu import Boolean, Fmi2Causality, Fmi2Slave, Fmi2Variability, Intege
 from pythonfmu.enums import Fmi2Status
 
 _RUNTIME_NAME = "_sinserrors_fmu_runtime"
-STATE_MAGIC = b"SinsErrors-FMUstate\n"
-STATE_VERSION = 1
 _REJECTED = "SinsErrors-rejected"
 
 
@@ -60,7 +75,11 @@ def _load_runtime(resources: str | None) -> ModuleType:
         raise ImportError(f"cannot load the SinsErrors model package from {package_dir}")
     module = importlib.util.module_from_spec(spec)
     sys.modules[_RUNTIME_NAME] = module
-    spec.loader.exec_module(module)
+    try:
+        spec.loader.exec_module(module)
+    except BaseException:
+        del sys.modules[_RUNTIME_NAME]  # a later instance tries again (and says why again)
+        raise
     return module
 
 
@@ -69,13 +88,97 @@ def _submodule(name: str, resources: str | None) -> ModuleType:
     return importlib.import_module(f"{_RUNTIME_NAME}.{name}")
 
 
+def _unavailable_message(exc: BaseException) -> str:
+    """What is missing and where this Python looked for it."""
+    missing = getattr(exc, "name", None)
+    what = f"the Python module {missing!r}" if missing else "a module it needs"
+    return (
+        f"the SinsErrors model cannot be loaded: {type(exc).__name__}: {exc}. The FMU runs "
+        f"in the importer's Python and needs numpy there; {what} is missing. Looked in: "
+        f"interpreter {sys.executable or '(embedded, no executable)'} (Python "
+        f"{sys.version.split()[0]}, prefix {sys.prefix}), sys.path = {sys.path!r}. "
+        "Install numpy for that interpreter (python -m pip install numpy)"
+    )
+
+
+class _Phase(enum.IntFlag):
+    """FMI 2.0 co-simulation states (the bits of :data:`_ALLOWED`'s masks)."""
+
+    Instantiated = 1
+    InitializationMode = 2
+    StepComplete = 4
+    Terminated = 8
+    Error = 16
+
+
+_P = _Phase
+_ALLOWED: dict[str, _Phase] = {
+    "setupExperiment": _P.Instantiated,
+    "enterInitializationMode": _P.Instantiated,
+    "exitInitializationMode": _P.InitializationMode,
+    "doStep": _P.StepComplete,
+    "terminate": _P.StepComplete,
+    "get": _P.InitializationMode | _P.StepComplete | _P.Terminated | _P.Error,
+    "set": _P.Instantiated | _P.InitializationMode | _P.StepComplete,
+    "getFMUstate": _P.Instantiated | _P.InitializationMode | _P.StepComplete | _P.Terminated,
+    "setFMUstate": _P.Instantiated | _P.InitializationMode | _P.StepComplete | _P.Terminated,
+}
+"""The states each function is allowed in (get/set: every fmi2Get*/fmi2Set*)."""
+_SETTABLE: dict[tuple[str, str], _Phase] = {
+    ("parameter", "fixed"): _P.Instantiated | _P.InitializationMode,
+    ("parameter", "tunable"): _P.Instantiated | _P.InitializationMode | _P.StepComplete,
+    ("input", "continuous"): _P.Instantiated | _P.InitializationMode | _P.StepComplete,
+}
+"""Per variable kind (causality, variability), the states a set is allowed in."""
+
+
+def _names(mask: _Phase) -> str:
+    return ", ".join(p.name or "" for p in _Phase if p & mask) or "none"
+
+
+class _StepJournal:
+    """Where a failed step goes back to: a checkpoint of the stepper and the steps since.
+
+    A stepper state per step would double the step's cost; a checkpoint every
+    :attr:`EVERY` steps and a replay of the few steps since cost nothing measurable, and
+    the replay is exact (the same operations on the same values).
+    """
+
+    EVERY = 64
+
+    def __init__(self, stepper: Any) -> None:
+        self.restart(stepper)
+
+    def restart(self, stepper: Any) -> None:
+        self.checkpoint = stepper.get_state()
+        self.steps: list[tuple[float, list[float]]] = []
+
+    def record(self, stepper: Any, step_size: float, external: list[float]) -> None:
+        self.steps.append((step_size, external))
+        if len(self.steps) >= self.EVERY:
+            self.restart(stepper)
+
+    def rewind(self, stepper: Any) -> None:
+        """Put ``stepper`` back to the state after the last recorded step."""
+        stepper.set_state(self.checkpoint)
+        for step_size, external in self.steps:
+            stepper.set_external(external)
+            stepper.step(step_size)
+
+
 _CAUSALITY = {
     "parameter": Fmi2Causality.parameter,
     "input": Fmi2Causality.input,
     "output": Fmi2Causality.output,
 }
-_VARIABILITY = {"fixed": Fmi2Variability.fixed, "continuous": Fmi2Variability.continuous}
+_VARIABILITY = {
+    "fixed": Fmi2Variability.fixed,
+    "tunable": Fmi2Variability.tunable,
+    "continuous": Fmi2Variability.continuous,
+}
 _TYPES = {"Real": Real, "Integer": Integer, "Boolean": Boolean}
+_ZERO = {"Real": 0.0, "Integer": 0, "Boolean": False, "String": ""}
+_CONVERT: dict[str, Any] = {"Real": float, "Integer": int, "Boolean": bool, "String": str}
 
 
 class SinsErrors(Fmi2Slave):
@@ -86,22 +189,42 @@ class SinsErrors(Fmi2Slave):
 
     def __init__(self, **kwargs: Any) -> None:
         super().__init__(**kwargs)
+        self._phase = _Phase.Instantiated
+        self._error_reason = ""
+        self._unavailable: str | None = None
+        try:
+            self._load_model()
+        except Exception as exc:
+            # Raising here would reach pythonfmu's constructor error path, which logs a
+            # NULL message and leaves C++ hosts to abort or crash (measured in two).
+            self._unavailable = _unavailable_message(exc)
+            self._error(f"fmi2Instantiate: {self._unavailable}")
+
+    def _load_model(self) -> None:
         if self.resources:  # see sinsfmu.pythonfmu_exit: a C host's exit must not abort
             binary = Path(self.resources).parent / "binaries" / "linux64" / "SinsErrors.so"
             _submodule("pythonfmu_exit", self.resources).hold_python_state(binary)
         self._variables = _submodule("variables", self.resources)
         self._params_mod = _submodule("params", self.resources)
         self._stepper_mod = _submodule("stepper", self.resources)
+        self._state_mod = _submodule("fmu_state", self.resources)
         self._md = _submodule("model_description", self.resources)
         self.modelName = self._md.MODEL_NAME
         self.description = self._md.DESCRIPTION
         self._values: dict[str, Any] = {v.name: v.start for v in self._variables.PARAMETERS}
+        self._types = {v.name: v.type for v in self._variables.PARAMETERS}
         self._input_names = [v.name for v in self._variables.INPUTS]
+        self._output_names = [v.name for v in self._variables.OUTPUTS]
         self._inputs = [0.0] * len(self._input_names)
         self._applied_inputs: list[float] | None = None  # what the stepper has now
-        self._outputs = [0.0] * len(self._variables.OUTPUTS)
+        self._external: list[float] = [0.0] * 6
+        self._outputs = [0.0] * len(self._output_names)
         self._stepper: Any = None
+        self._journal: _StepJournal | None = None
+        self._params_changed = True  # the stepper (if any) is not of self._values
+        self._outputs_stale = True  # Initialization Mode: outputs not of the values set
         self._init_error: str | None = None
+        self._table: dict[int, Any] = {}  # value reference -> variables.Variable
         for var in self._variables.PARAMETERS:
             self._register(
                 var,
@@ -126,15 +249,17 @@ class SinsErrors(Fmi2Slave):
         if var.start is not None:
             kwargs["start"] = var.start
         self.register_variable(cls(var.name, **kwargs), nested=False)
+        self._table[len(self.vars) - 1] = var
 
     def _param_getter(self, name: str) -> Any:
         return lambda: self._values[name]
 
     def _param_setter(self, name: str, kind: str) -> Any:
-        convert = {"Real": float, "Integer": int, "Boolean": bool}[kind]
+        convert = _CONVERT[kind]
 
         def setter(value: Any) -> None:
             self._values[name] = convert(value)
+            self._params_changed = self._outputs_stale = True
 
         return setter
 
@@ -144,6 +269,7 @@ class SinsErrors(Fmi2Slave):
     def _input_setter(self, k: int) -> Any:
         def setter(value: Any) -> None:
             self._inputs[k] = float(value)
+            self._outputs_stale = True
 
         return setter
 
@@ -156,25 +282,84 @@ class SinsErrors(Fmi2Slave):
         # (FMPy: debug_logging=True); an error must reach the user either way.
         print(f"SinsErrors {self.instance_name}: error: {message}", file=sys.stderr, flush=True)
 
+    # -- life-cycle checks ---------------------------------------------------------------
+    def _fail(self, function: str, message: str) -> None:
+        """Log an error that fmi2Error would report, and enter the Error state."""
+        if self._phase is not _Phase.Error:
+            self._phase = _Phase.Error
+            self._error_reason = f"{function}: {message}"
+            message += (
+                "; the instance is now in state Error (pythonfmu cannot return fmi2Error): "
+                "doStep fails, only get, reset and free are allowed"
+            )
+        self._error(f"{function}: {message}")
+
+    def _allowed(self, function: str, mask: _Phase) -> bool:
+        """True if ``function`` may run now; else the call is logged and refused."""
+        if self._unavailable is not None:
+            self._error(f"{function}: refused: {self._unavailable}")
+            return False
+        if self._phase & mask:
+            return True
+        if self._phase is _Phase.Error:
+            self._error(
+                f"{function}: not allowed in state Error (entered after {self._error_reason}); "
+                "call fmi2Reset to start again"
+            )
+        else:
+            self._fail(
+                function,
+                f"not allowed in state {self._phase.name} (allowed in: {_names(mask)})",
+            )
+        return False
+
     # -- modelDescription ----------------------------------------------------------------
     def to_xml(self, model_options: dict[str, str] | None = None) -> Any:
         date = datetime.datetime.now(datetime.timezone.utc).strftime("%Y-%m-%dT%H:%M:%SZ")
         return self._md.build_model_description(f"{{{self.guid!s}}}", date)
 
     # -- life cycle ----------------------------------------------------------------------
+    def setup_experiment(
+        self, start_time: float, stop_time: float | None = None, tolerance: float | None = None
+    ) -> None:
+        self._allowed("setupExperiment", _ALLOWED["setupExperiment"])
+
+    def enter_initialization_mode(self) -> None:
+        if self._allowed("enterInitializationMode", _ALLOWED["enterInitializationMode"]):
+            self._phase = _Phase.InitializationMode
+
     def exit_initialization_mode(self) -> None:
+        if not self._allowed("exitInitializationMode", _ALLOWED["exitInitializationMode"]):
+            return
+        self._phase = _Phase.StepComplete
+        self._build_model()
+        if self._stepper is not None:
+            self._journal = _StepJournal(self._stepper)
+        else:
+            # Logged now, failed at every doStep: libcosim 0.11 aborts its own process
+            # when exitInitializationMode returns an error, and no importer may die of us.
+            self._error(f"exitInitializationMode: {self._init_error}; doStep will fail")
+
+    def _build_model(self) -> None:
+        """The model of the values set so far, or ``_init_error`` saying why there is none.
+
+        The stepper is rebuilt only when a parameter changed (an unstepped stepper with the
+        same parameters is the fresh one), so Initialization Mode's reads cost little.
+        """
         self._init_error = None
+        self._outputs_stale = False
         try:
-            params = self._params_mod.SinsParameters.from_flat(self._values)
-            self._stepper = self._stepper_mod.Stepper(params)
+            if self._params_changed or self._stepper is None:
+                self._stepper = None
+                self._params_changed = False
+                params = self._params_mod.SinsParameters.from_flat(self._values)
+                self._stepper = self._stepper_mod.Stepper(params)
             self._apply_inputs()
             self._outputs = self._stepper.outputs().tolist()
         except Exception as exc:
-            # Logged now, failed at the first doStep: libcosim 0.11 aborts its own process
-            # when exitInitializationMode returns an error, and no importer may die of us.
             self._stepper = None
+            self._outputs = [0.0] * len(self._output_names)
             self._init_error = f"invalid parameter: {exc}"
-            self._error(f"exitInitializationMode: {self._init_error}; doStep will fail")
 
     def _apply_inputs(self) -> None:
         # Inputs in table order: gyro bias x y z, gyro noise x y z, accel bias, accel noise.
@@ -182,96 +367,205 @@ class SinsErrors(Fmi2Slave):
         if not math.isfinite(sum(v)):
             bad = next(k for k, value in enumerate(v) if not math.isfinite(value))
             raise ValueError(f"input {self._input_names[bad]} = {v[bad]!r}: inputs must be finite")
-        self._stepper.set_external(
-            [v[0] + v[3], v[1] + v[4], v[2] + v[5], v[6] + v[9], v[7] + v[10], v[8] + v[11]]
-        )
+        external = [v[0] + v[3], v[1] + v[4], v[2] + v[5], v[6] + v[9], v[7] + v[10], v[8] + v[11]]
+        self._stepper.set_external(external)
+        self._external = external
         self._applied_inputs = list(v)
 
     def do_step(self, current_time: float, step_size: float) -> bool:
+        if not self._allowed("doStep", _ALLOWED["doStep"]):
+            return False  # fmi2Discard; raising would free this instance (see module doc)
         try:
             if self._stepper is None:
                 raise RuntimeError(self._init_error or "doStep called before initialisation")
             if self._inputs != self._applied_inputs:
                 self._apply_inputs()
             self._stepper.step(step_size)
-            self._outputs = self._stepper.outputs().tolist()
+            outputs = self._stepper.outputs().tolist()
+            if not math.isfinite(sum(outputs)):
+                self._refuse_non_finite(outputs)
+            self._outputs = outputs
+            assert self._journal is not None
+            self._journal.record(self._stepper, step_size, self._external)
             return True
         except Exception as exc:
             self._error(f"doStep at t = {current_time!r} s failed: {exc}")
             return False  # fmi2Discard; raising would free this instance (see module doc)
 
-    # -- FMU state (pythonfmu saves only registered variables by default) ----------------
+    def _refuse_non_finite(self, outputs: list[float]) -> None:
+        """Go back to the state before this step if it left anything non-finite.
+
+        Every state enters every linear output (C z with 0 * inf = NaN), so non-finite
+        states show in the outputs; the sigma outputs carry the covariance.
+        """
+        bad = [(n, v) for n, v in zip(self._output_names, outputs) if not math.isfinite(v)]
+        if not bad:
+            return  # only the sum overflowed
+        assert self._journal is not None
+        self._journal.rewind(self._stepper)
+        self._applied_inputs = None
+        shown = ", ".join(f"{name} = {value!r}" for name, value in bad[:4])
+        more = f" and {len(bad) - 4} more" if len(bad) > 4 else ""
+        raise ArithmeticError(
+            f"the step's result is not finite ({shown}{more}); the state is left as before "
+            "the step (a smaller step, other inputs or parameters may stay finite)"
+        )
+
+    def terminate(self) -> None:
+        if self._allowed("terminate", _ALLOWED["terminate"]):
+            self._phase = _Phase.Terminated
+
+    # -- get and set ---------------------------------------------------------------------
+    def _get(self, vrs: list[int], kind: str) -> list[Any]:
+        function = f"get{kind}"
+        # A get in a wrong state is reported, but the importer gets the values in use.
+        if not self._allowed(function, _ALLOWED["get"]) and self._unavailable is not None:
+            return [_ZERO[kind]] * len(vrs)
+        if self._phase is _Phase.InitializationMode and self._outputs_stale:
+            self._build_model()  # outputs of the values set so far
+            if self._init_error is not None:
+                self._error(f"{function}: outputs cannot be computed yet: {self._init_error}")
+        values = []
+        for vr in vrs:
+            var = self._table.get(vr)
+            if var is None or var.type != kind:
+                self._fail(function, f"value reference {vr} is not a {kind} variable")
+                values.append(_ZERO[kind])
+            else:
+                values.append(_CONVERT[kind](self.vars[vr].getter()))
+        return values
+
+    def _set(self, vrs: list[int], values: list[Any], kind: str) -> None:
+        function = f"set{kind}"
+        if not self._allowed(function, _ALLOWED["set"]):
+            return
+        for vr, value in zip(vrs, values):
+            var = self._table.get(vr)
+            if var is None or var.type != kind:
+                self._fail(function, f"value reference {vr} is not a {kind} variable")
+                return
+            allowed = _SETTABLE.get((var.causality, var.variability), _Phase(0))
+            if not self._phase & allowed:
+                self._fail(function, self._refusal(vr, var, allowed))
+                return
+            self.vars[vr].setter(value)
+
+    def _refusal(self, vr: int, var: Any, allowed: _Phase) -> str:
+        if var.causality == "output":
+            return f"{var.name} is an output: it cannot be set"
+        in_use = self.vars[vr].getter()
+        return (
+            f"{var.name} is a {var.variability} {var.causality}: it can be set only in "
+            f"{_names(allowed)}, not in {self._phase.name}; the value in use stays {in_use!r}"
+        )
+
+    def get_real(self, vrs: list[int]) -> list[float]:
+        return self._get(vrs, "Real")
+
+    def get_integer(self, vrs: list[int]) -> list[int]:
+        return self._get(vrs, "Integer")
+
+    def get_boolean(self, vrs: list[int]) -> list[bool]:
+        return self._get(vrs, "Boolean")
+
+    def get_string(self, vrs: list[int]) -> list[str]:
+        return self._get(vrs, "String")
+
+    def set_real(self, vrs: list[int], values: list[float]) -> None:
+        self._set(vrs, values, "Real")
+
+    def set_integer(self, vrs: list[int], values: list[int]) -> None:
+        self._set(vrs, values, "Integer")
+
+    def set_boolean(self, vrs: list[int], values: list[bool]) -> None:
+        self._set(vrs, values, "Boolean")
+
+    def set_string(self, vrs: list[int], values: list[str]) -> None:
+        self._set(vrs, values, "String")
+
+    # -- FMU state (sinsfmu.fmu_state; pythonfmu saves only registered variables) --------
     def _get_fmu_state(self) -> dict[str, Any]:
+        if not self._allowed("getFMUstate", _ALLOWED["getFMUstate"]):
+            return {"format": _REJECTED, "reason": "getFMUstate was refused (see its message)"}
+        initialised = self._phase & (_Phase.StepComplete | _Phase.Terminated)
+        model = self._stepper if initialised and self._init_error is None else None
         return {
-            "format": "SinsErrors",
-            "version": STATE_VERSION,
+            "format": self._state_mod.PAYLOAD_FORMAT,
+            "phase": self._phase.name,
             "parameters": dict(self._values),
             "inputs": list(self._inputs),
-            "stepper": None if self._stepper is None else self._stepper.get_state(),
+            "failure": self._init_error if initialised else None,
+            "stepper": None if model is None else model.get_state(),
         }
 
     def _set_fmu_state(self, state: dict[str, Any]) -> None:
+        if not self._allowed("setFMUstate", _ALLOWED["setFMUstate"]):
+            return
         try:
             self._restore(state)
         except Exception as exc:
             # Not raised (see module doc): the instance refuses to step until a good state
             # is set or it is reset, so a rejected state can never pass unnoticed.
+            self._phase = _Phase.StepComplete
             self._stepper = None
             self._init_error = f"setFMUstate rejected the state: {exc}"
             self._error(f"setFMUstate: rejected state: {exc}; doStep will fail")
 
     def _restore(self, state: Any) -> None:
-        if isinstance(state, dict) and state.get("format") == _REJECTED:
-            raise ValueError(f"not a SinsErrors FMU state ({state.get('reason')})")
-        if not isinstance(state, dict) or state.get("format") != "SinsErrors":
+        """Check everything in ``state``, then (and only then) make it this instance's."""
+        if not isinstance(state, dict):
             raise ValueError("not a SinsErrors FMU state")
-        if state.get("version") != STATE_VERSION:
-            raise ValueError(f"unsupported state version {state.get('version')!r}")
-        parameters = state.get("parameters")
-        if not isinstance(parameters, dict) or set(parameters) != set(self._values):
-            raise ValueError("state has a different parameter set")
-        inputs = state.get("inputs")
-        if (
-            not isinstance(inputs, list)
-            or len(inputs) != len(self._inputs)
-            or not all(isinstance(x, (int, float)) and math.isfinite(x) for x in inputs)
-        ):
-            raise ValueError("state has a different or malformed input set")
-        stepper_state = state.get("stepper")
+        if state.get("format") in (_REJECTED, self._state_mod.UNSERIALIZABLE):
+            raise ValueError(f"not a usable SinsErrors FMU state ({state.get('reason')})")
+        self._state_mod.check_payload(state, self._types, len(self._inputs))
+        parameters, saved = state["parameters"], state["stepper"]
         stepper = None
-        if stepper_state is not None:
+        if saved is not None:
             if self._stepper is not None and parameters == self._values:
                 stepper = self._stepper  # same model: keep its discretisation cache
             else:
                 params = self._params_mod.SinsParameters.from_flat(parameters)
-                stepper = self._stepper_mod.Stepper(params)
-            stepper.set_state(stepper_state)
+                stepper = self._stepper_mod.Stepper(params)  # checks the parameters' ranges
+            self._check_model_state(stepper, saved)
         self._values = dict(parameters)
-        self._inputs[:] = [float(x) for x in inputs]
+        self._inputs[:] = [float(x) for x in state["inputs"]]
         self._applied_inputs = None
         self._stepper = stepper
-        self._init_error = None
+        self._journal = None if stepper is None else _StepJournal(stepper)
+        self._phase = _Phase[state["phase"]]
+        self._init_error = state["failure"]
+        self._params_changed = stepper is None
+        self._outputs_stale = stepper is None
         self._outputs = (
             stepper.outputs().tolist() if stepper is not None else [0.0] * len(self._outputs)
         )
 
+    def _check_model_state(self, stepper: Any, saved: dict[str, Any]) -> None:
+        """Check ``saved`` and restore it into ``stepper``; ``ValueError`` if it is bad."""
+        covariance = _submodule("covariance", self.resources)
+        philox = _submodule("philox", self.resources)
+        names = list(stepper.system.state_names)
+        self._state_mod.check_stepper_state(saved, names, covariance.BLOCK, philox.MAX_INDEX)
+        stepper.set_state(saved)  # a refused state leaves no stepper (see _set_fmu_state)
+        if stepper.P.tolist() != saved["P"]:
+            raise ValueError("stepper.P is not the covariance its covariance entry rebuilds")
+        if not math.isfinite(sum(stepper.outputs().tolist())):
+            raise ValueError("the state's outputs are not finite")
+
     # pythonfmu calls the two (de)serializers on the class, not on the instance: they cannot
-    # log. A blob that does not parse becomes a rejected-state marker, which
+    # log. A blob that does not decode becomes a rejected-state marker, which
     # ``_set_fmu_state`` reports (logged, naming the reason) and refuses.
     @staticmethod
     def _fmu_state_to_bytes(state: dict[str, Any]) -> bytes:
-        """Serialized state: ``STATE_MAGIC`` then UTF-8 JSON (data only, never pickle)."""
-        return STATE_MAGIC + json.dumps(state, allow_nan=False).encode("utf-8")
+        """Serialized state: the layout of :mod:`sinsfmu.fmu_state`."""
+        try:
+            return _submodule("fmu_state", None).encode(state)  # type: ignore[no-any-return]
+        except Exception:  # the model could not be loaded: a blob that decodes to nothing
+            return b"SinsErrors-unavailable"
 
     @staticmethod
     def _fmu_state_from_bytes(data: bytes) -> dict[str, Any]:
         try:
-            raw = bytes(data)
-            if not raw.startswith(STATE_MAGIC):
-                raise ValueError("missing SinsErrors state header")
-            state = json.loads(raw[len(STATE_MAGIC) :].decode("utf-8"))
-            if not isinstance(state, dict):
-                raise ValueError("state is not a JSON object")
-            return state
+            return _submodule("fmu_state", None).decode(data)  # type: ignore[no-any-return]
         except Exception as exc:
             return {"format": _REJECTED, "reason": f"{type(exc).__name__}: {exc}"}
