@@ -93,6 +93,24 @@ class Instance:
             else:  # pragma: no cover - the interface has no other types
                 raise TypeError(f"{name}: unsupported type {var.type}")
 
+    def get(self, names: Iterable[str]) -> list[Any]:
+        """Values of variables by name (Real, Integer or Boolean), in the order given."""
+        values = []
+        for name in names:
+            var = self.vars[name]
+            read = {
+                "Real": self.slave.getReal,
+                "Integer": self.slave.getInteger,
+                "Boolean": self.slave.getBoolean,
+            }[var.type]
+            values.append(read([var.valueReference])[0])
+        return values
+
+    def reset(self) -> None:
+        """fmi2Reset: back to Instantiated, at time 0."""
+        self.slave.reset()
+        self.time = 0.0
+
     def initialise(self, start_values: Mapping[str, Any] | None = None) -> Instance:
         self.slave.setupExperiment(startTime=0.0)
         self.slave.enterInitializationMode()

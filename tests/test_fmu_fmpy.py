@@ -272,6 +272,23 @@ def test_get_and_set_state_restores_the_run_exactly(fmu_path: Path) -> None:
     assert np.all(np.diff(first[:, column("sigma.position.north")]) > 0)
 
 
+def test_a_serialized_state_with_one_flipped_bit_is_refused(fmu_path: Path) -> None:
+    with Instance(fmu_path) as fmu_instance:
+        fmu_instance.initialise(NOISY)
+        fmu_instance.run([0.5] * 4)
+        state = fmu_instance.slave.getFMUstate()
+        blob = bytearray(fmu_instance.slave.serializeFMUstate(state))
+        fmu_instance.slave.freeFMUstate(state)
+        blob[len(blob) // 2] ^= 0x04
+        state = fmu_instance.slave.deSerializeFMUstate(bytes(blob))
+        fmu_instance.slave.setFMUstate(state)
+        fmu_instance.slave.freeFMUstate(state)
+        with pytest.raises(FMICallException):
+            fmu_instance.step(0.5)
+    messages = fmu_instance.messages()
+    assert any("setFMUstate: rejected state" in m and "CRC-32" in m for m in messages), messages
+
+
 def test_serialized_state_restores_in_a_new_instance(fmu_path: Path) -> None:
     with Instance(fmu_path) as source:
         source.initialise(NOISY)
@@ -296,11 +313,12 @@ def test_serialized_state_restores_in_a_new_instance(fmu_path: Path) -> None:
     [
         b"garbage",
         b"SinsErrors-FMUstate\n{not json",
-        b'SinsErrors-FMUstate\n{"format": "SinsErrors", "version": 99}',
+        b'SinsErrors-FMUstate\n{"format": "SinsErrors", "version": 1}',  # 0.1.0's layout
+        b"SinsErrors-FMUstate\n\x63\x00\x00\x00\x02\x00\x00\x00\x00\x00\x00\x00{}",
         b"SinsErrors-FMUstate\n[1, 2, 3]",
         b"\x80\x04\x95cos\nsystem\n",  # a pickle stream: data only, never executed
     ],
-    ids=["garbage", "bad-json", "foreign-version", "not-an-object", "pickle"],
+    ids=["garbage", "bad-json", "version-1", "foreign-version", "not-an-object", "pickle"],
 )
 def test_malformed_or_foreign_state_is_rejected(fmu_path: Path, blob: bytes) -> None:
     with Instance(fmu_path) as fmu_instance:
@@ -367,4 +385,7 @@ def test_non_positive_step_size_is_an_error(fmu_path: Path, h: float) -> None:
         fmu_instance.initialise(NOISY)
         with pytest.raises(FMICallException):
             fmu_instance.step(h)
-    assert any("step" in m.lower() for m in fmu_instance.messages())
+    expected = (
+        f"doStep at t = 0.0 s failed: communication step size must be finite and > 0 s, got {h!r}"
+    )
+    assert expected in fmu_instance.messages(), fmu_instance.messages()

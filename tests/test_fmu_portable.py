@@ -446,3 +446,120 @@ def test_the_exit_fix_finds_pythonfmus_state_in_the_shipped_binary(
     symbol = local_symbol(binary, PYSTATE_SYMBOL)
     assert symbol is not None and symbol[0] > 0 and symbol[1] == 16
     assert local_symbol(binary, b"no_such_symbol") is None
+
+
+def test_the_exit_fix_recognises_only_the_pinned_pythonfmu_binary(
+    fmu_path: Path, tmp_path: Path
+) -> None:
+    """The shipped binary is pythonfmu 0.7.0's, byte for byte; any other is left alone."""
+    from sinsfmu import pythonfmu_exit
+
+    with zipfile.ZipFile(fmu_path) as archive:
+        binary = Path(archive.extract("binaries/linux64/SinsErrors.so", tmp_path))
+    assert binary.stat().st_size == pythonfmu_exit.PINNED_SIZE
+    assert pythonfmu_exit.is_pinned_binary(binary)
+    data = binary.read_bytes()
+    flipped = bytearray(data)
+    flipped[len(data) // 2] ^= 0x01  # same size, one bit off
+    variants = {"flipped": bytes(flipped), "extended": data + b"\0", "truncated": data[:-1]}
+    for name, content in variants.items():
+        copy = tmp_path / f"{name}.so"
+        copy.write_bytes(content)
+        assert not pythonfmu_exit.is_pinned_binary(copy), name
+        assert not pythonfmu_exit.hold_python_state(copy), name
+        with open("/proc/self/maps", encoding="utf-8") as maps:  # never even loaded
+            assert str(copy) not in maps.read(), name
+    assert not pythonfmu_exit.is_pinned_binary(tmp_path / "missing.so")
+
+
+NO_NUMPY_SCRIPT = r'''
+"""Load the FMU with FMPy in a Python whose numpy cannot be imported any more."""
+import json
+import sys
+
+from fmpy import extract, read_model_description
+from fmpy.fmi1 import FMICallException
+from fmpy.fmi2 import FMU2Slave
+
+fmu = sys.argv[1]
+unzipdir, md = extract(fmu), read_model_description(fmu)
+# From here on this Python lacks numpy: FMPy keeps the modules it already holds, any new
+# import of numpy fails as in an interpreter without it.
+for name in [m for m in sys.modules if m == "numpy" or m.startswith("numpy.")]:
+    del sys.modules[name]
+
+
+class NoNumpy:
+    def find_spec(self, name, path=None, target=None):
+        if name == "numpy" or name.startswith("numpy."):
+            raise ModuleNotFoundError(f"No module named {name!r}", name=name)
+        return None
+
+
+sys.meta_path.insert(0, NoNumpy())
+slave = FMU2Slave(guid=md.guid, unzipDirectory=unzipdir,
+                  modelIdentifier=md.coSimulation.modelIdentifier, instanceName="nonumpy")
+slave.instantiate(loggingOn=True)  # FMPy prints the FMU's log messages to stdout
+slave.setupExperiment(startTime=0.0)
+slave.enterInitializationMode()
+slave.exitInitializationMode()
+try:
+    slave.doStep(currentCommunicationPoint=0.0, communicationStepSize=0.5)
+    status = 0
+except FMICallException as exc:
+    status = exc.status
+slave.terminate()
+slave.freeInstance()
+print("RESULT", json.dumps({"status": status, "executable": sys.executable}))
+'''
+
+
+def _assert_says_numpy_is_missing(text: str, interpreter: str) -> None:
+    (line,) = [x for x in text.splitlines() if "fmi2Instantiate: the SinsErrors model cannot" in x]
+    assert "No module named 'numpy'" in line and "needs numpy" in line, line
+    assert f"interpreter {interpreter}" in line and "sys.path = [" in line, line
+    assert "pip install numpy" in line, line
+
+
+def test_a_python_without_numpy_gets_a_message_and_a_discarded_step(
+    fmu_path: Path, tmp_path: Path
+) -> None:
+    script = tmp_path / "no_numpy.py"
+    script.write_text(NO_NUMPY_SCRIPT, encoding="utf-8")
+    proc = subprocess.run(
+        [sys.executable, "-I", str(script), str(fmu_path)],
+        capture_output=True,
+        text=True,
+        timeout=120,
+        env=_clean_env(tmp_path),
+        cwd=tmp_path,
+    )
+    assert proc.returncode == 0, f"{proc.returncode}\n{proc.stdout}\n{proc.stderr}"
+    (result,) = [x for x in proc.stdout.splitlines() if x.startswith("RESULT ")]
+    assert json.loads(result[len("RESULT ") :])["status"] == 2  # fmi2Discard
+    _assert_says_numpy_is_missing(proc.stderr, sys.executable)
+    _assert_says_numpy_is_missing(proc.stdout, sys.executable)  # through the FMI logger too
+    assert (
+        "doStep: refused: the SinsErrors model is not loaded (the SinsErrors model cannot"
+        in proc.stdout
+    )
+
+
+def test_a_c_host_whose_python_lacks_numpy_ends_with_an_error_not_a_crash(
+    fmu_path: Path, tmp_path: Path
+) -> None:
+    """The interpreter itself (PYTHONHOME, no PYTHONPATH): this base Python has no numpy."""
+    args, env, _ = _c_host(fmu_path, tmp_path)
+    env.pop("PYTHONPATH")
+    check = subprocess.run(
+        [str(Path(sys.base_prefix) / "bin" / "python3"), "-c", "import numpy"],
+        capture_output=True,
+        env=env,
+    )
+    if check.returncode == 0:
+        pytest.skip("the base interpreter has numpy: nothing to show")
+    proc = subprocess.run(args, capture_output=True, text=True, timeout=120, env=env, cwd=tmp_path)
+    assert proc.returncode == 4, f"{proc.returncode}\n{proc.stdout}\n{proc.stderr}"  # the host's
+    assert "fmi2DoStep failed" in proc.stderr  # the first call that can fail, not a crash
+    assert "fmi2Instantiate failed" not in proc.stderr
+    _assert_says_numpy_is_missing(proc.stderr, "")

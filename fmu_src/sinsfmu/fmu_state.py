@@ -94,6 +94,10 @@ def decode(blob: bytes) -> dict[str, Any]:
     raw = bytes(blob)
     if not raw.startswith(STATE_MAGIC):
         raise ValueError("missing SinsErrors state header")
+    if raw[len(STATE_MAGIC) : len(STATE_MAGIC) + 1] == b"{":
+        raise ValueError(
+            f"state format version 1 (SinsErrors 0.1.0): this FMU reads {STATE_VERSION}"
+        )
     if len(raw) < HEADER_SIZE:
         raise ValueError(f"truncated header: {len(raw)} bytes, a state has >= {HEADER_SIZE}")
     version, length, crc = _HEADER.unpack_from(raw, len(STATE_MAGIC))
@@ -177,8 +181,8 @@ def check_stepper_state(state: Any, state_names: Sequence[str], block: int, max_
     if state.get("state_names") != list(state_names):
         raise ValueError("stepper.state_names differ from this model's states")
     n = len(state_names)
-    time = state.get("time")
-    if not (_is_number(time) and time >= 0.0):
+    time: Any = state.get("time")
+    if not _is_number(time) or time < 0.0:
         raise ValueError(f"stepper.time must be a number >= 0 s, got {time!r}")
     _count(state.get("steps"), "stepper.steps", max_index)
     _count(state.get("normal_position"), "stepper.normal_position", max_index)
@@ -230,6 +234,8 @@ def check_payload(payload: dict[str, Any], types: dict[str, str], n_inputs: int)
         raise ValueError(f"failure must be null or a text of <= {MAX_FAILURE_TEXT} characters")
     initialised = phase in ("StepComplete", "Terminated") and failure is None
     if initialised != (payload["stepper"] is not None):
-        raise ValueError(f"a state in phase {phase} must {'' if initialised else 'not '}hold a model")
+        raise ValueError(
+            f"a state in phase {phase} must {'' if initialised else 'not '}hold a model"
+        )
     if failure is not None and phase not in ("StepComplete", "Terminated"):
         raise ValueError("only an initialised phase can carry a failure")

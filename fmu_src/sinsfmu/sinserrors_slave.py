@@ -297,7 +297,8 @@ class SinsErrors(Fmi2Slave):
     def _allowed(self, function: str, mask: _Phase) -> bool:
         """True if ``function`` may run now; else the call is logged and refused."""
         if self._unavailable is not None:
-            self._error(f"{function}: refused: {self._unavailable}")
+            said = self._unavailable if function == "doStep" else "see the fmi2Instantiate message"
+            self._error(f"{function}: refused: the SinsErrors model is not loaded ({said})")
             return False
         if self._phase & mask:
             return True
@@ -395,17 +396,23 @@ class SinsErrors(Fmi2Slave):
     def _refuse_non_finite(self, outputs: list[float]) -> None:
         """Go back to the state before this step if it left anything non-finite.
 
-        Every state enters every linear output (C z with 0 * inf = NaN), so non-finite
-        states show in the outputs; the sigma outputs carry the covariance.
+        Every state enters every linear output (C z, where 0 * inf is NaN), so a
+        non-finite state shows in the outputs; the sigma outputs carry the covariance. The
+        message names the states that went non-finite, else the outputs.
         """
-        bad = [(n, v) for n, v in zip(self._output_names, outputs) if not math.isfinite(v)]
+        bad = [
+            (n, v) for n, v in zip(self._output_names, outputs, strict=True) if not math.isfinite(v)
+        ]
         if not bad:
             return  # only the sum overflowed
+        states = zip(self._stepper.system.state_names, self._stepper.x.tolist(), strict=True)
+        bad_states = [(f"state {n}", v) for n, v in states if not math.isfinite(v)]
         assert self._journal is not None
         self._journal.rewind(self._stepper)
         self._applied_inputs = None
-        shown = ", ".join(f"{name} = {value!r}" for name, value in bad[:4])
-        more = f" and {len(bad) - 4} more" if len(bad) > 4 else ""
+        named = bad_states or bad
+        shown = ", ".join(f"{name} = {value!r}" for name, value in named[:4])
+        more = f" and {len(named) - 4} more" if len(named) > 4 else ""
         raise ArithmeticError(
             f"the step's result is not finite ({shown}{more}); the state is left as before "
             "the step (a smaller step, other inputs or parameters may stay finite)"
@@ -439,7 +446,7 @@ class SinsErrors(Fmi2Slave):
         function = f"set{kind}"
         if not self._allowed(function, _ALLOWED["set"]):
             return
-        for vr, value in zip(vrs, values):
+        for vr, value in zip(vrs, values, strict=False):  # FMI passes equal lengths
             var = self._table.get(vr)
             if var is None or var.type != kind:
                 self._fail(function, f"value reference {vr} is not a {kind} variable")
@@ -559,13 +566,13 @@ class SinsErrors(Fmi2Slave):
     def _fmu_state_to_bytes(state: dict[str, Any]) -> bytes:
         """Serialized state: the layout of :mod:`sinsfmu.fmu_state`."""
         try:
-            return _submodule("fmu_state", None).encode(state)  # type: ignore[no-any-return]
+            return _submodule("fmu_state", None).encode(state)
         except Exception:  # the model could not be loaded: a blob that decodes to nothing
             return b"SinsErrors-unavailable"
 
     @staticmethod
     def _fmu_state_from_bytes(data: bytes) -> dict[str, Any]:
         try:
-            return _submodule("fmu_state", None).decode(data)  # type: ignore[no-any-return]
+            return _submodule("fmu_state", None).decode(data)
         except Exception as exc:
             return {"format": _REJECTED, "reason": f"{type(exc).__name__}: {exc}"}
