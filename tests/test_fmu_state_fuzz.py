@@ -11,6 +11,8 @@ from __future__ import annotations
 
 import binascii
 import copy
+import dataclasses
+import importlib
 import json
 import random
 import struct
@@ -52,7 +54,11 @@ def new_slave(start: dict[str, Any], steps: int) -> SinsErrors:
     slave.enter_initialization_mode()
     for name, value in start.items():
         kind = BY_NAME[name].type
-        setter = {"Real": slave.set_real, "Integer": slave.set_integer}[kind]
+        setter = {
+            "Real": slave.set_real,
+            "Integer": slave.set_integer,
+            "Boolean": slave.set_boolean,
+        }[kind]
         setter([vrs[name]], [value])
     slave.exit_initialization_mode()
     for k in range(steps):
@@ -308,3 +314,30 @@ def test_a_state_with_a_nan_input_has_no_blob_and_says_why(target: SinsErrors) -
     blob = SinsErrors._fmu_state_to_bytes(slave._get_fmu_state())
     assert not restore(target, blob)
     assert "inputs" in target._init_error and "not finite" in target._init_error
+
+
+# -- tunable parameters (none in the table today) take effect at the next step ----------------
+def test_a_tunable_parameter_set_while_stepping_takes_effect_at_the_next_step(
+    monkeypatch: pytest.MonkeyPatch,
+) -> None:
+    new_slave({}, 0)  # the slave's private copy of the package is loaded
+    table = importlib.import_module("_sinserrors_fmu_runtime.variables")
+    tunable = tuple(
+        dataclasses.replace(v, variability="tunable") if v.name == "gyro.bias.y" else v
+        for v in table.PARAMETERS
+    )
+    monkeypatch.setattr(table, "PARAMETERS", tunable)
+    slave = new_slave({"noise_enabled": False}, 0)
+    vr = next(vr for vr, v in slave.vars.items() if v.name == "gyro.bias.y")
+    vrs = {v.name: k for k, v in slave.vars.items()}
+    for k in range(4):
+        assert slave.do_step(0.5 * k, 0.5)
+    before = slave.get_real([vrs["attitude_error.east"]])[0]
+    bias = 1e-4  # rad/s
+    slave.set_real([vr], [bias])
+    assert slave._init_error is None and slave.get_real([vr]) == [bias]
+    assert slave.do_step(2.0, 1.0)
+    east, total = slave.get_real([vrs["attitude_error.east"], vrs["gyro.total_error.y"]])
+    assert total == bias
+    # dphi_E/dt = -dv_N/R - eps_y: over 1 s the bias dominates (DESIGN 3.1)
+    assert east - before == pytest.approx(-bias, rel=1e-3)

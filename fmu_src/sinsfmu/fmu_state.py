@@ -20,10 +20,6 @@ Payload keys (version 2):
 - ``phase``: the FMI life-cycle state it was saved in, one of :data:`PHASES`.
 - ``parameters``: ``{variable name: value}`` for every parameter (Real, Integer, Boolean).
 - ``inputs``: the 12 input values in variable-table order.
-
-A state holding a non-finite parameter or input (a master may set one; initialisation or
-the next step then fails) has no blob: it serializes to a payload ``{"format":
-"SinsErrors-unserializable", "reason": text}``, which restoring refuses with that text.
 - ``failure``: null, or the message of a failed initialisation (the instance then steps
   no more) as text.
 - ``stepper``: null (not initialised) or :meth:`sinsfmu.stepper.Stepper.get_state`: ``time``
@@ -32,6 +28,17 @@ the next step then fails) has no blob: it serializes to a payload ``{"format":
   ``origin`` matrix, ``block_step`` and ``last_step`` [s], ``offset`` in the block),
   ``external_input`` (6 sensor error inputs), ``normal_position`` (the Philox stream's
   position) and ``state_names``.
+
+Value checks: every number in ``stepper`` finite with magnitude <= :data:`MAX_MAGNITUDE`,
+counts integers in range (``steps``, ``normal_position`` below the stream's length,
+``offset`` within the block), step sizes > 0, both covariance matrices symmetric (to
+:data:`SYMMETRY_TOLERANCE`) with a non-negative diagonal, the state names those of the
+model the parameters build (whose ranges ``SinsParameters`` checks), and after the restore
+P equal to what the covariance entry rebuilds and the outputs finite.
+
+A state holding a non-finite parameter or input (a master may set one; initialisation or
+the next step then fails) has no blob: it serializes to a payload ``{"format":
+"SinsErrors-unserializable", "reason": text}``, which restoring refuses with that text.
 
 Version 1 (0.1.0: the magic followed directly by the JSON, no length nor checksum) is
 refused with a message naming the version.

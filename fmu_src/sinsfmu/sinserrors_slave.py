@@ -101,8 +101,12 @@ def _unavailable_message(exc: BaseException) -> str:
     )
 
 
-class _Phase(enum.IntFlag):
-    """FMI 2.0 co-simulation states (the bits of :data:`_ALLOWED`'s masks)."""
+class _Phase(enum.IntEnum):
+    """FMI 2.0 co-simulation states, one bit each: masks are ints (``|`` of states).
+
+    An IntEnum, not an IntFlag: ``&`` and ``|`` then are int operations, about a
+    microsecond cheaper each, and a set of 12 inputs per step checks 13 masks.
+    """
 
     Instantiated = 1
     InitializationMode = 2
@@ -112,7 +116,7 @@ class _Phase(enum.IntFlag):
 
 
 _P = _Phase
-_ALLOWED: dict[str, _Phase] = {
+_ALLOWED: dict[str, int] = {
     "setupExperiment": _P.Instantiated,
     "enterInitializationMode": _P.Instantiated,
     "exitInitializationMode": _P.InitializationMode,
@@ -124,15 +128,16 @@ _ALLOWED: dict[str, _Phase] = {
     "setFMUstate": _P.Instantiated | _P.InitializationMode | _P.StepComplete | _P.Terminated,
 }
 """The states each function is allowed in (get/set: every fmi2Get*/fmi2Set*)."""
-_SETTABLE: dict[tuple[str, str], _Phase] = {
+_SETTABLE: dict[tuple[str, str], int] = {
     ("parameter", "fixed"): _P.Instantiated | _P.InitializationMode,
     ("parameter", "tunable"): _P.Instantiated | _P.InitializationMode | _P.StepComplete,
     ("input", "continuous"): _P.Instantiated | _P.InitializationMode | _P.StepComplete,
 }
 """Per variable kind (causality, variability), the states a set is allowed in."""
+_GET, _SET = _ALLOWED["get"], _ALLOWED["set"]
 
 
-def _names(mask: _Phase) -> str:
+def _names(mask: int) -> str:
     return ", ".join(p.name or "" for p in _Phase if p & mask) or "none"
 
 
@@ -225,6 +230,9 @@ class SinsErrors(Fmi2Slave):
         self._outputs_stale = True  # Initialization Mode: outputs not of the values set
         self._init_error: str | None = None
         self._table: dict[int, Any] = {}  # value reference -> variables.Variable
+        # per type: value reference -> getter, and -> (setter, states a set is allowed in)
+        self._getters: dict[str, dict[int, Any]] = {kind: {} for kind in _CONVERT}
+        self._setters: dict[str, dict[int, tuple[Any, int]]] = {kind: {} for kind in _CONVERT}
         for var in self._variables.PARAMETERS:
             self._register(
                 var,
@@ -249,7 +257,12 @@ class SinsErrors(Fmi2Slave):
         if var.start is not None:
             kwargs["start"] = var.start
         self.register_variable(cls(var.name, **kwargs), nested=False)
-        self._table[len(self.vars) - 1] = var
+        vr = len(self.vars) - 1
+        self._table[vr] = var
+        self._getters[var.type][vr] = getter
+        if setter is not None:
+            allowed = _SETTABLE.get((var.causality, var.variability), 0)
+            self._setters[var.type][vr] = (setter, allowed)
 
     def _param_getter(self, name: str) -> Any:
         return lambda: self._values[name]
@@ -294,7 +307,7 @@ class SinsErrors(Fmi2Slave):
             )
         self._error(f"{function}: {message}")
 
-    def _allowed(self, function: str, mask: _Phase) -> bool:
+    def _allowed(self, function: str, mask: int) -> bool:
         """True if ``function`` may run now; else the call is logged and refused."""
         if self._unavailable is not None:
             said = self._unavailable if function == "doStep" else "see the fmi2Instantiate message"
@@ -379,6 +392,8 @@ class SinsErrors(Fmi2Slave):
         try:
             if self._stepper is None:
                 raise RuntimeError(self._init_error or "doStep called before initialisation")
+            if self._params_changed:
+                self._retune()
             if self._inputs != self._applied_inputs:
                 self._apply_inputs()
             self._stepper.step(step_size)
@@ -392,6 +407,20 @@ class SinsErrors(Fmi2Slave):
         except Exception as exc:
             self._error(f"doStep at t = {current_time!r} s failed: {exc}")
             return False  # fmi2Discard; raising would free this instance (see module doc)
+
+    def _retune(self) -> None:
+        """Carry the run on in a model of the tunable parameters set since the last step.
+
+        (The variable table has no tunable parameter today; a tunable one takes effect
+        here, at the next step, as FMI 2.0 says.)
+        """
+        params = self._params_mod.SinsParameters.from_flat(self._values)
+        stepper = self._stepper_mod.Stepper(params)
+        stepper.set_state(self._stepper.get_state())  # other states: ValueError, step fails
+        self._stepper = stepper
+        self._params_changed = False
+        self._applied_inputs = None
+        self._journal = _StepJournal(stepper)
 
     def _refuse_non_finite(self, outputs: list[float]) -> None:
         """Go back to the state before this step if it left anything non-finite.
@@ -426,45 +455,46 @@ class SinsErrors(Fmi2Slave):
     def _get(self, vrs: list[int], kind: str) -> list[Any]:
         function = f"get{kind}"
         # A get in a wrong state is reported, but the importer gets the values in use.
-        if not self._allowed(function, _ALLOWED["get"]) and self._unavailable is not None:
-            return [_ZERO[kind]] * len(vrs)
-        if self._phase is _Phase.InitializationMode and self._outputs_stale:
-            self._build_model()  # outputs of the values set so far
+        if self._unavailable is not None or not self._phase & _GET:
+            if not self._allowed(function, _GET) and self._unavailable is not None:
+                return [_ZERO[kind]] * len(vrs)
+        if self._phase is _Phase.InitializationMode and self._outputs_stale and kind == "Real":
+            self._build_model()  # outputs of the values set so far (only Reals are outputs)
             if self._init_error is not None:
                 self._error(f"{function}: outputs cannot be computed yet: {self._init_error}")
-        values = []
-        for vr in vrs:
-            var = self._table.get(vr)
-            if var is None or var.type != kind:
-                self._fail(function, f"value reference {vr} is not a {kind} variable")
-                values.append(_ZERO[kind])
-            else:
-                values.append(_CONVERT[kind](self.vars[vr].getter()))
-        return values
+        getters, convert = self._getters[kind], _CONVERT[kind]
+        try:
+            return [convert(getters[vr]()) for vr in vrs]
+        except KeyError:
+            bad = next(vr for vr in vrs if vr not in getters)
+            self._fail(function, f"value reference {bad} is not a {kind} variable")
+            return [convert(getters[vr]()) if vr in getters else _ZERO[kind] for vr in vrs]
 
     def _set(self, vrs: list[int], values: list[Any], kind: str) -> None:
-        function = f"set{kind}"
-        if not self._allowed(function, _ALLOWED["set"]):
-            return
+        if self._unavailable is not None or not self._phase & _SET:
+            if not self._allowed(f"set{kind}", _SET):
+                return
+        setters, phase = self._setters[kind], self._phase
         for vr, value in zip(vrs, values, strict=False):  # FMI passes equal lengths
-            var = self._table.get(vr)
-            if var is None or var.type != kind:
-                self._fail(function, f"value reference {vr} is not a {kind} variable")
+            setter, allowed = setters.get(vr, (None, 0))
+            if not phase & allowed:
+                self._refuse_set(f"set{kind}", vr, kind, allowed)
                 return
-            allowed = _SETTABLE.get((var.causality, var.variability), _Phase(0))
-            if not self._phase & allowed:
-                self._fail(function, self._refusal(vr, var, allowed))
-                return
-            self.vars[vr].setter(value)
+            setter(value)
 
-    def _refusal(self, vr: int, var: Any, allowed: _Phase) -> str:
-        if var.causality == "output":
-            return f"{var.name} is an output: it cannot be set"
-        in_use = self.vars[vr].getter()
-        return (
-            f"{var.name} is a {var.variability} {var.causality}: it can be set only in "
-            f"{_names(allowed)}, not in {self._phase.name}; the value in use stays {in_use!r}"
-        )
+    def _refuse_set(self, function: str, vr: int, kind: str, allowed: int) -> None:
+        var = self._table.get(vr)
+        if var is None or var.type != kind:
+            self._fail(function, f"value reference {vr} is not a {kind} variable")
+        elif var.causality == "output":
+            self._fail(function, f"{var.name} is an output: it cannot be set")
+        else:
+            self._fail(
+                function,
+                f"{var.name} is a {var.variability} {var.causality}: it can be set only in "
+                f"{_names(allowed)}, not in {self._phase.name}; the value in use stays "
+                f"{self.vars[vr].getter()!r}",
+            )
 
     def get_real(self, vrs: list[int]) -> list[float]:
         return self._get(vrs, "Real")
