@@ -200,8 +200,9 @@ class SinsErrors(Fmi2Slave):
         try:
             self._load_model()
         except Exception as exc:
-            # Raising here would reach pythonfmu's constructor error path, which logs a
-            # NULL message and leaves C++ hosts to abort or crash (measured in two).
+            # Raising here would reach pythonfmu's constructor error path: fmi2Instantiate
+            # returns NULL with no usable message (the project's C host test prints none;
+            # two C++ co-simulation engines were seen to abort or crash on it).
             self._unavailable = _unavailable_message(exc)
             self._error(f"fmi2Instantiate: {self._unavailable}")
 
