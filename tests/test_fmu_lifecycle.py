@@ -23,15 +23,27 @@ NOISY = {"gyro.markov_bias_sigma": 1e-5, "accel.turn_on_bias_sigma": 1e-3, "seed
 STEPS = [0.5] * 6
 
 
-def _assert_step_refused(fmu_instance: Instance, *words: str) -> None:
-    """The next doStep returns fmi2Discard, leaves the outputs alone and logs ``words``."""
+def _assert_logged(fmu_instance: Instance, prefix: str, *words: str) -> None:
+    """An error message starting with ``prefix`` and holding ``words`` was logged."""
+    messages = fmu_instance.messages()
+    assert any(m.startswith(prefix) and all(w in m for w in words) for m in messages), messages
+
+
+def _assert_step_discarded(fmu_instance: Instance, h: float) -> None:
+    """A doStep of ``h`` [s] returns fmi2Discard and leaves the outputs alone."""
     before = fmu_instance.output_array()
     with pytest.raises(FMICallException) as failure:
         fmu_instance.slave.doStep(
-            currentCommunicationPoint=fmu_instance.time, communicationStepSize=0.5
+            currentCommunicationPoint=fmu_instance.time, communicationStepSize=h
         )
     assert failure.value.status == fmi2Discard
     np.testing.assert_array_equal(fmu_instance.output_array(), before)
+    assert np.isfinite(before).all()
+
+
+def _assert_step_refused(fmu_instance: Instance, *words: str) -> None:
+    """The next doStep is discarded (in the Error state) with a message holding ``words``."""
+    _assert_step_discarded(fmu_instance, 0.5)
     last = fmu_instance.messages()[-1]
     assert last.startswith("doStep: not allowed in state Error"), last
     assert all(w in last for w in words), last
@@ -47,16 +59,13 @@ def test_enter_initialization_mode_after_stepping_does_not_restart_the_run(
         stepped = fmu_instance.output_array()
         fmu_instance.slave.enterInitializationMode()  # fmi2OK: pythonfmu has no fmi2Error
         fmu_instance.slave.exitInitializationMode()
-        messages = fmu_instance.messages()
-        assert any(
-            m.startswith("enterInitializationMode: not allowed in state StepComplete")
-            and "allowed in: Instantiated" in m
-            and "now in state Error" in m
-            for m in messages
-        ), messages
-        assert any(
-            m.startswith("exitInitializationMode: not allowed in state Error") for m in messages
+        _assert_logged(
+            fmu_instance,
+            "enterInitializationMode: not allowed in state StepComplete",
+            "allowed in: Instantiated",
+            "now in state Error",
         )
+        _assert_logged(fmu_instance, "exitInitializationMode: not allowed in state Error")
         np.testing.assert_array_equal(fmu_instance.output_array(), stepped)  # not t = 0 again
         _assert_step_refused(fmu_instance, "enterInitializationMode")
         fmu_instance.failed = True  # fmi2Terminate is not allowed in Error
@@ -188,11 +197,7 @@ def test_outputs_in_initialization_mode_of_a_bad_parameter_say_why(fmu_path: Pat
         fmu_instance.slave.enterInitializationMode()
         fmu_instance.set({"gyro.arw": -1.0})
         assert fmu_instance.output_array().tolist() == [0.0] * len(OUTPUT_NAMES)
-        messages = fmu_instance.messages()
-        assert any(
-            m.startswith("getReal: outputs cannot be computed yet") and "gyro.arw" in m
-            for m in messages
-        ), messages
+        _assert_logged(fmu_instance, "getReal: outputs cannot be computed yet", "gyro.arw")
         fmu_instance.set({"gyro.arw": 1e-3})
         assert fmu_instance.get(["sigma.attitude.down"]) == [0.0]  # t = 0, no initial sigma
         fmu_instance.slave.exitInitializationMode()
@@ -209,13 +214,12 @@ def test_a_fixed_parameter_set_after_initialisation_is_refused_and_not_reported(
         fmu_instance.run(STEPS)
         fmu_instance.set({"gyro.arw": 5e-2})
         assert fmu_instance.get(["gyro.arw"]) == [1e-3]  # the value in use, not the one sent
-        messages = fmu_instance.messages()
-        assert any(
-            m.startswith("setReal: gyro.arw is a fixed parameter")
-            and "only in Instantiated, InitializationMode, not in StepComplete" in m
-            and "value in use stays 0.001" in m
-            for m in messages
-        ), messages
+        _assert_logged(
+            fmu_instance,
+            "setReal: gyro.arw is a fixed parameter",
+            "only in Instantiated, InitializationMode, not in StepComplete",
+            "value in use stays 0.001",
+        )
         _assert_step_refused(fmu_instance, "gyro.arw is a fixed parameter")
         fmu_instance.failed = True
 
@@ -257,14 +261,7 @@ def test_a_step_whose_result_is_not_finite_fails_and_leaves_the_state_as_before(
     with Instance(fmu_path) as fmu_instance:
         fmu_instance.initialise(OVERFLOWING)
         fmu_instance.run([0.5] * steps_before)
-        before = fmu_instance.output_array()
-        with pytest.raises(FMICallException) as failure:
-            fmu_instance.slave.doStep(
-                currentCommunicationPoint=fmu_instance.time, communicationStepSize=20000.0
-            )
-        assert failure.value.status == fmi2Discard
-        np.testing.assert_array_equal(fmu_instance.output_array(), before)
-        assert np.isfinite(before).all()
+        _assert_step_discarded(fmu_instance, 20000.0)
         again = fmu_instance.run([1.0, 0.5, 0.5])  # the instance lives on, as if never tried
     message = fmu_instance.messages()[-1]
     assert message.startswith("doStep at t = ") and "the step's result is not finite" in message

@@ -74,8 +74,10 @@ def _clean_env(tmp: Path, **extra: str) -> dict[str, str]:
     return env
 
 
-def _report(python: Path, script: Path, args: list[str], tmp: Path) -> Any:
-    """Run ``script`` isolated (-I, clean environment, in tmp); the JSON of its RESULT line."""
+def _run_isolated(
+    python: Path, script: Path, args: list[str], tmp: Path
+) -> subprocess.CompletedProcess[str]:
+    """Run ``script`` isolated (-I, clean environment, in tmp); it must exit 0."""
     proc = subprocess.run(
         [str(python), "-I", str(script), *args],
         capture_output=True,
@@ -85,8 +87,18 @@ def _report(python: Path, script: Path, args: list[str], tmp: Path) -> Any:
         cwd=tmp,
     )
     assert proc.returncode == 0, f"{proc.returncode}\n{proc.stdout}\n{proc.stderr}"
+    return proc
+
+
+def _result(proc: subprocess.CompletedProcess[str]) -> Any:
+    """The JSON of a script's RESULT line."""
     (line,) = [x for x in proc.stdout.splitlines() if x.startswith("RESULT ")]
     return json.loads(line[len("RESULT ") :])
+
+
+def _report(python: Path, script: Path, args: list[str], tmp: Path) -> Any:
+    """Run ``script`` isolated; the JSON of its RESULT line."""
+    return _result(_run_isolated(python, script, args, tmp))
 
 
 # -- a separate virtualenv with only fmpy and numpy ---------------------------------------
@@ -526,17 +538,8 @@ def test_a_python_without_numpy_gets_a_message_and_a_discarded_step(
 ) -> None:
     script = tmp_path / "no_numpy.py"
     script.write_text(NO_NUMPY_SCRIPT, encoding="utf-8")
-    proc = subprocess.run(
-        [sys.executable, "-I", str(script), str(fmu_path)],
-        capture_output=True,
-        text=True,
-        timeout=120,
-        env=_clean_env(tmp_path),
-        cwd=tmp_path,
-    )
-    assert proc.returncode == 0, f"{proc.returncode}\n{proc.stdout}\n{proc.stderr}"
-    (result,) = [x for x in proc.stdout.splitlines() if x.startswith("RESULT ")]
-    assert json.loads(result[len("RESULT ") :])["status"] == 2  # fmi2Discard
+    proc = _run_isolated(Path(sys.executable), script, [str(fmu_path)], tmp_path)
+    assert _result(proc)["status"] == 2  # fmi2Discard
     _assert_says_numpy_is_missing(proc.stderr, sys.executable)
     _assert_says_numpy_is_missing(proc.stdout, sys.executable)  # through the FMI logger too
     assert (
