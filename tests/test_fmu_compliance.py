@@ -274,6 +274,7 @@ def test_archive_carries_documentation_and_model_code(fmu_path: Path) -> None:
         "philox.py",
         "stepper.py",
         "pythonfmu_exit.py",
+        "fmu_state.py",
         "variables.py",
         "model_description.py",
     ):

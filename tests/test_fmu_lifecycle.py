@@ -10,6 +10,7 @@ checks all three.
 from __future__ import annotations
 
 import math
+import os
 from collections.abc import Callable
 from pathlib import Path
 
@@ -269,3 +270,24 @@ def test_a_step_whose_result_is_not_finite_fails_and_leaves_the_state_as_before(
     assert "the state is left as before the step" in message
     np.testing.assert_array_equal(again, expected)
     assert np.isfinite(again[:, column("position_error.down")]).all()
+
+
+def test_the_fmu_leaves_the_importers_sys_path_as_it_was(fmu_path: Path) -> None:
+    """pythonfmu prepends the FMU's resources to sys.path; left there, its partial copy of
+    sinsfmu would shadow the importer's package in every process the importer spawns."""
+    import subprocess
+    import sys
+
+    before = list(sys.path)
+    with Instance(fmu_path) as instance:
+        instance.initialise({})
+        instance.step(1.0)
+        assert sys.path == before
+        child = subprocess.run(
+            [sys.executable, "-c", "import sinsfmu.build, sys; print(sys.path)"],
+            env={**os.environ, "PYTHONPATH": os.pathsep.join(p for p in sys.path if p)},
+            capture_output=True,
+            text=True,
+            check=False,
+        )
+    assert child.returncode == 0, child.stderr

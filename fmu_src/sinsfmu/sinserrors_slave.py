@@ -83,6 +83,29 @@ def _load_runtime(resources: str | None) -> ModuleType:
     return module
 
 
+def _leave_the_importers_path_alone(resources: str | None) -> None:
+    """Take the FMU's ``resources`` back out of ``sys.path``, where pythonfmu put it.
+
+    pythonfmu's binary prepends ``resources`` to ``sys.path`` to import this file; left
+    there, ``resources/sinsfmu`` (a partial copy of the package) shadows the importer's own
+    ``sinsfmu`` for every later import, in the importer and in every process it spawns
+    (measured: a Dask LocalCluster started after an FMPy run of this FMU in the same
+    process failed with "No module named 'sinsfmu.build'"). The bundle itself is loaded
+    under a private name, so nothing here needs the entry once this file is imported.
+    Outside an extracted FMU (pythonfmu's builder, which removes its own entry) the path is
+    left as it is.
+    """
+    if not resources or not (Path(resources).parent / "modelDescription.xml").is_file():
+        return
+    ours = Path(resources).resolve()
+    for entry in list(sys.path):
+        try:
+            if Path(entry).resolve() == ours:
+                sys.path.remove(entry)
+        except (OSError, RuntimeError):  # an unreadable entry is not ours
+            continue
+
+
 def _submodule(name: str, resources: str | None) -> ModuleType:
     _load_runtime(resources)
     return importlib.import_module(f"{_RUNTIME_NAME}.{name}")
@@ -194,6 +217,7 @@ class SinsErrors(Fmi2Slave):
 
     def __init__(self, **kwargs: Any) -> None:
         super().__init__(**kwargs)
+        _leave_the_importers_path_alone(self.resources)  # pythonfmu adds it per instance
         self._phase = _Phase.Instantiated
         self._error_reason = ""
         self._unavailable: str | None = None
