@@ -4,11 +4,10 @@
    (``fmi2_sinserrors.c``) linked with ``native/sins_core_null.c`` instead of the model core,
    driven identically (simulate_fmu, all outputs recorded, all twelve inputs applied at every
    step);
-2. the raw C step (``native/bench_step.c``, no FMI) against the Python ``Stepper.step``,
-   with every sensor error source active (the 27-state earth_rate model), and, for
-   scale, with the defaults (9 states); C and Python runs alternate, best of each, and the
-   C step is timed for every instruction-set version of its kernels the CPU runs (the FMU
-   uses the best one);
+2. the raw C step (``native/bench_step.c``, no FMI) and the Python ``Stepper.step``, for
+   scale (no target: users feel a doStep, see ``bench_dostep.py``), with every sensor
+   error source active (the 27-state earth_rate model) and with the defaults (9 states);
+   C and Python runs alternate, best of each;
 3. the whole paper scenario (180 s at 0.01 s, defaults) through FMPy: native FMU against
    the Python FMU.
 
@@ -117,17 +116,10 @@ def compile_c_step(tmp: Path) -> Path:
     return exe
 
 
-ISAS = {4: "x86-64-v4 (AVX-512)", 3: "x86-64-v3 (AVX2)", 0: "baseline"}
-
-
-def time_c_step(exe: Path, steps: int, config: str, isa: int) -> float | None:
-    """Nanoseconds per raw C step (best of 3 runs in one process), or None when the CPU
-    cannot run the instruction set ``isa``; ``config`` is ``all`` or ``defaults``."""
-    run = subprocess.run(
-        [str(exe), str(steps), "3", config, str(isa)], capture_output=True, text=True
-    )
-    if run.returncode == 2:
-        return None
+def time_c_step(exe: Path, steps: int, config: str) -> float:
+    """Nanoseconds per raw C step (best of 3 runs in one process); ``config`` is ``all``
+    or ``defaults``."""
+    run = subprocess.run([str(exe), str(steps), "3", config], capture_output=True, text=True)
     run.check_returncode()
     return float(run.stdout.split(":")[1].split("ns/step")[0])
 
@@ -148,19 +140,14 @@ def time_python_step(steps: int, config: str) -> tuple[float, int]:
 
 def compare_steps(exe: Path, steps: int, repeats: int, config: str) -> None:
     """Part 2 for one configuration: C and Python alternately, best of ``repeats`` each."""
-    best_c: dict[int, float] = {}
-    best_py, n_states = float("inf"), 0
+    best_c = best_py = float("inf")
+    n_states = 0
     for _ in range(repeats):
-        for isa in ISAS:
-            ns = time_c_step(exe, steps, config, isa)
-            if ns is not None:
-                best_c[isa] = min(best_c.get(isa, float("inf")), ns)
+        best_c = min(best_c, time_c_step(exe, steps, config))
         py_ns, n_states = time_python_step(steps, config)
         best_py = min(best_py, py_ns)
     print(f"  Python Stepper    {best_py:8.1f} ns/step ({n_states} states)")
-    for isa, ns in best_c.items():
-        print(f"  C, {ISAS[isa]:<20} {ns:8.1f} ns/step  ratio Python / C {best_py / ns:6.2f}")
-    print("  (target >= 20 with every source, for the version the FMU runs: the first)")
+    print(f"  C step            {best_c:8.1f} ns/step")
 
 
 def main() -> None:

@@ -1,11 +1,10 @@
 <?xml version="1.0" encoding="UTF-8"?>
-<fmiModelDescription fmiVersion="2.0" modelName="SinsErrors" guid="{5f3b1c62-8a7e-4d51-9c1e-2b7f0d9a4e11}" description="Strapdown INS error dynamics (Schuler loop after Matveev, Tula State University; Earth rate; vertical channel): attitude, velocity and position errors from gyro and accelerometer noise and biases, with their predicted 1-sigma envelopes" author="SinsErrors developers" version="0.1.0" license="MIT" generationTool="sinsfmu 0.1.0 (native C99)" generationDateAndTime="2026-12-15T02:43:24Z" variableNamingConvention="structured" numberOfEventIndicators="0">
+<fmiModelDescription fmiVersion="2.0" modelName="SinsErrors" guid="{5f3b1c62-8a7e-4d51-9c1e-2b7f0d9a4e11}" description="Strapdown INS error dynamics (Schuler loop after Matveev, Tula State University; Earth rate; vertical channel): attitude, velocity and position errors from gyro and accelerometer noise and biases, with their predicted 1-sigma envelopes" author="SinsErrors developers" version="0.1.0" license="MIT" generationTool="sinsfmu 0.1.0 (native C99)" generationDateAndTime="2026-12-17T16:54:16Z" variableNamingConvention="structured" numberOfEventIndicators="0">
   <CoSimulation modelIdentifier="SinsErrors" needsExecutionTool="false" canHandleVariableCommunicationStepSize="true" canInterpolateInputs="false" canBeInstantiatedOnlyOncePerProcess="false" canGetAndSetFMUstate="true" canSerializeFMUstate="true" canNotUseMemoryManagementFunctions="true">
     <SourceFiles>
       <File name="sins_memory.c"/>
       <File name="sins_linalg.c"/>
       <File name="sins_expm.c"/>
-      <File name="sins_kernels.c"/>
       <File name="sins_philox.c"/>
       <File name="sins_params.c"/>
       <File name="sins_model.c"/>

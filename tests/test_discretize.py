@@ -110,27 +110,29 @@ def test_bad_step_is_rejected(bad: float) -> None:
         discretise(_systems()[0], bad)
 
 
-@pytest.mark.parametrize("nominal", [0.01, 0.7, 37.3, 1e-3])
-def test_a_masters_jittery_steps_share_one_canonical_step(nominal: float) -> None:
-    """FMPy's steps (n+1)h - nh differ in the last bits; they are one step size to us."""
+@pytest.mark.parametrize("nominal", [0.01, 0.7, 37.3, 1e-3, 1 / 3, 1 / 60])
+@pytest.mark.parametrize("first", [0, 4_318_000])  # the start, and the end of 12 h at 100 Hz
+def test_a_masters_jittery_steps_share_one_canonical_step(nominal: float, first: int) -> None:
+    """FMPy's steps (k+1)h - kh differ in the last bits; they are one step size to us."""
     from sinsfmu.discretize import canonical_step
 
-    points = np.arange(20_001) * nominal
+    points = np.arange(first, first + 2001) * nominal
     raw = np.diff(points)
     assert len(set(raw.tolist())) > 1  # the jitter is real
-    canonical = {canonical_step(float(h), float(t)) for h, t in zip(raw, points[:-1], strict=True)}
-    assert canonical == {nominal}
+    canonical = {canonical_step(float(h)) for h in raw}
+    assert len(canonical) == 1
+    assert canonical == {float(f"{nominal:.9g}")}  # nominal itself when it is a decimal
 
 
-def test_canonical_step_changes_a_step_by_far_less_than_the_model_resolves() -> None:
-    from sinsfmu.discretize import canonical_step
+def test_canonical_step_moves_a_step_by_at_most_the_tolerance() -> None:
+    from sinsfmu.discretize import STEP_TOLERANCE, canonical_step
 
-    eps = np.finfo(float).eps
-    for h in (1 / 3, np.pi, 0.0123456789012345, 1e-4 / 7):
-        assert abs(canonical_step(h) - h) <= 1e-13 * h
-        for t in (1.0, 1e3, 1e6):
-            # within a few times what the master's own arithmetic leaves uncertain
-            assert abs(canonical_step(h, t) - h) <= 1000 * eps * (h + t)
+    for h in (1 / 3, np.pi, 0.0123456789012345, 1e-4 / 7, 0.0100000004, 2.0**-20):
+        rounded = canonical_step(h)
+        assert 0.0 < abs(rounded - h) <= STEP_TOLERANCE * h or rounded == h
+        assert canonical_step(rounded) == rounded  # idempotent
+    assert canonical_step(0.0100000004) == 0.0100000004  # not near a shorter decimal
+    assert canonical_step(1 / 3) == 0.333333333
 
 
 def test_stepper_discretises_a_jittery_fixed_step_once() -> None:

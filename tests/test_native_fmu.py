@@ -487,19 +487,20 @@ def test_core_rounds_step_sizes_as_discretize_canonical_step(tmp_path: Path) -> 
     """The same rounded step, so the same discretisation, as the Python FMU (FMPy jitter)."""
     from sinsfmu.discretize import canonical_step
 
-    pairs = [(0.01, 0.0), (0.7, 3.5), (1.0 / 3.0, 10.0), (9.0, 171.0), (2.5e-4, 1e5)]
+    steps = [0.01, 0.7, 1.0 / 3.0, 9.0, 2.5e-4, 1.0 / 60.0, math.pi, 0.0100000004]
     t = 0.0
     for k in range(200):  # FMPy's steps: differences of (k + 1) * 0.01 and k * 0.01
         h = (k + 1) * 0.01 - t
-        pairs.append((h, t))
+        steps.append(h)
         t += h
-    args = [repr(v) for pair in pairs for v in pair]
     run = subprocess.run(
-        [str(_core_check(tmp_path)), "canonical", *args], capture_output=True, text=True
+        [str(_core_check(tmp_path)), "canonical", *map(repr, steps)],
+        capture_output=True,
+        text=True,
     )
     got = [float(line) for line in run.stdout.split()]
-    assert got == [canonical_step(h, t) for h, t in pairs]
-    assert set(got[5:]) == {0.01}
+    assert got == [canonical_step(h) for h in steps]
+    assert set(got[8:]) == {0.01}
 
 
 # -- a C host, no Python in the process ------------------------------------------------------

@@ -1,8 +1,6 @@
 /* Raw cost of one model step in C (no FMI, no outputs): argv[1] steps of 0.01 s, best of
  * argv[2] runs; prints ns per step. argv[3] "all" (default): every sensor error source
- * active, earth_rate mode (the 27-state model); "defaults": the FMU's defaults (9 states).
- * argv[4], if given: the kernels' instruction set (sins_kernels.h: 0, 3 or 4); exits 2 if
- * the CPU cannot run it. */
+ * active, earth_rate mode (the 27-state model); "defaults": the FMU's defaults (9 states). */
 #define _POSIX_C_SOURCE 199309L
 #include <stdio.h>
 #include <stdlib.h>
@@ -10,7 +8,6 @@
 #include <time.h>
 
 #include "sins_core.h"
-#include "sins_kernels.h"
 
 static double now(void)
 {
@@ -29,9 +26,6 @@ int main(int argc, char **argv)
     int r;
     long k;
     sins_params_default(&p);
-    if (argc > 4 && sins_kernel_force_isa(atoi(argv[4])) != 0) {
-        return 2;
-    }
     if (argc > 3 && strcmp(argv[3], "defaults") == 0) {
         goto run;
     }
@@ -45,7 +39,9 @@ int main(int argc, char **argv)
 run:
     for (r = 0; r < repeats; ++r) {
         double start;
-        sins_stepper_init(&s, &p);
+        if (sins_stepper_init(&s, &p) != 0) {
+            return 1;
+        }
         sins_stepper_step(&s, 0.01); /* discretise outside the timed loop, as Python does */
         start = now();
         for (k = 0; k < steps; ++k) {

@@ -144,6 +144,7 @@ void fmi2FreeInstance(fmi2Component c)
 {
     Instance *inst = (Instance *)c;
     if (inst != NULL) {
+        sins_instance_release(&inst->core);
         free(inst->name);
         sins_release(inst);
     }

@@ -104,7 +104,13 @@ fmi3Instance fmi3InstantiateCoSimulation(
     return inst;
 }
 
-void fmi3FreeInstance(fmi3Instance instance) { sins_release(instance); }
+void fmi3FreeInstance(fmi3Instance instance)
+{
+    if (instance != NULL) {
+        sins_instance_release(&((Fmi3Instance *)instance)->core);
+        sins_release(instance);
+    }
+}
 
 fmi3Status fmi3EnterInitializationMode(fmi3Instance instance, fmi3Boolean toleranceDefined,
                                        fmi3Float64 tolerance, fmi3Float64 startTime,

@@ -6,21 +6,26 @@
 #include <stdlib.h>
 #include <string.h>
 
-#include "sins_kernels.h"
-
-double sins_canonical_step(double step, double time)
+double sins_canonical_step(double step)
 {
-    const double jitter = 16.0 * 2.220446049250313e-16 * (1.0 + fabs(time) / step);
-    int digits = (int)(-log10(jitter)); /* truncation toward zero, as Python's int() */
     char text[40];
-    digits = digits < 6 ? 6 : digits > 15 ? 15 : digits;
-    /* correctly rounded decimal text and back, as Python's float(f"{step:.{digits}g}") */
-    snprintf(text, sizeof text, "%.*g", digits, step);
+    int digits;
+    /* correctly rounded decimal text and back, as Python's float(f"{step:.{digits}g}");
+     * 15 digits are always within 5e-15 step, so the loop returns */
+    for (digits = 1; digits < 15; ++digits) {
+        double rounded;
+        snprintf(text, sizeof text, "%.*g", digits, step);
+        rounded = strtod(text, NULL);
+        if (fabs(rounded - step) <= SINS_STEP_TOLERANCE * step) {
+            return rounded;
+        }
+    }
+    snprintf(text, sizeof text, "%.15g", step);
     return strtod(text, NULL);
 }
 
 /* The rounded step for the raw step h: remembered per raw value, because the decimal
- * round trip costs more than the rest of a small model's step. */
+ * round trips cost more than the rest of a small model's step. */
 static double rounded_step(SinsStepper *s, double h)
 {
     uint64_t bits;
@@ -29,13 +34,37 @@ static double rounded_step(SinsStepper *s, double h)
     slot = (unsigned)((bits ^ (bits >> 17) ^ (bits >> 31)) % SINS_STEP_MEMO);
     if (s->memo_canonical[slot] == 0.0 || s->memo_raw[slot] != h) {
         s->memo_raw[slot] = h;
-        s->memo_canonical[slot] = sins_canonical_step(h, s->time);
+        s->memo_canonical[slot] = sins_canonical_step(h);
     }
     return s->memo_canonical[slot];
 }
 
-void sins_stepper_init(SinsStepper *s, const SinsParams *p)
+/* Take the n-sized arrays of s (n = s->sys.n, m = s->covariance.m) from arena. */
+static void layout(SinsStepper *s, SinsArena *arena)
 {
+    const int n = s->sys.n;
+    int i;
+    for (i = 0; i < 2; ++i) {
+        s->v[i] = sins_arena_doubles(arena, 2 * (size_t)n + SINS_N_INPUTS);
+    }
+    for (i = 0; i < SINS_CACHE_SIZE; ++i) {
+        sins_discretisation_layout(&s->cache[i], n, arena);
+    }
+    sins_covariance_layout(&s->covariance, n, s->covariance.m, arena);
+}
+
+void sins_stepper_release(SinsStepper *s)
+{
+    sins_release(s->arena);
+    s->arena = NULL;
+    s->arena_size = 0;
+}
+
+int sins_stepper_init(SinsStepper *s, const SinsParams *p)
+{
+    void *old = s->arena;
+    const size_t old_size = s->arena_size;
+    SinsArena arena = {NULL, 0};
     int rows[SINS_N_ERROR], m = 0, i;
     memset(s, 0, sizeof *s);
     s->params = *p;
@@ -46,8 +75,39 @@ void sins_stepper_init(SinsStepper *s, const SinsParams *p)
             rows[m++] = s->sys.error_index[i];
         }
     }
+    s->covariance.m = m;
+    layout(s, &arena); /* only counts */
+    if (old != NULL && old_size == arena.used) {
+        memset(old, 0, old_size);
+        s->arena = old;
+    } else {
+        sins_release(old);
+        if ((s->arena = sins_alloc(arena.used)) == NULL) {
+            return -1;
+        }
+    }
+    s->arena_size = arena.used;
+    arena.base = s->arena;
+    arena.used = 0;
+    layout(s, &arena);
     sins_covariance_init(&s->covariance, s->sys.n, rows, m);
     sins_stepper_reset(s);
+    return 0;
+}
+
+int sins_stepper_clone(SinsStepper *dst, const SinsStepper *src)
+{
+    SinsArena arena = {NULL, 0};
+    sins_stepper_release(dst);
+    arena.base = sins_alloc(src->arena_size);
+    if (arena.base == NULL) {
+        return -1;
+    }
+    memcpy(dst, src, sizeof *dst);
+    memcpy(arena.base, src->arena, src->arena_size);
+    dst->arena = arena.base;
+    layout(dst, &arena);
+    return 0;
 }
 
 void sins_stepper_reset(SinsStepper *s)
@@ -55,11 +115,11 @@ void sins_stepper_reset(SinsStepper *s)
     const SinsSystem *sys = &s->sys;
     const int n = sys->n;
     int i;
+    double *z;
     s->time = 0.0;
     s->steps = 0;
-    double *z;
     s->current = 0;
-    z = s->work[0];
+    z = s->v[0];
     memcpy(z, sys->initial_mean, (size_t)n * sizeof *z);
     sins_normals_init(&s->normals, (uint64_t)s->params.seed);
     if (s->params.noise_enabled) {
@@ -71,13 +131,7 @@ void sins_stepper_reset(SinsStepper *s)
             }
         }
     }
-    {
-        double p0[SINS_MAX_STATES * SINS_MAX_STATES] = {0.0};
-        for (i = 0; i < n; ++i) {
-            p0[i * n + i] = sys->initial_sigma[i] * sys->initial_sigma[i];
-        }
-        sins_covariance_reset(&s->covariance, p0);
-    }
+    sins_covariance_reset_diagonal(&s->covariance, sys->initial_sigma);
     sins_stepper_set_external(s, s->external);
 }
 
@@ -91,18 +145,18 @@ void sins_stepper_set_external(SinsStepper *s, const double external[SINS_N_INPU
         s->u[3 + k] = s->params.accel.bias[k] + copy[3 + k];
     }
     memcpy(s->external, copy, sizeof copy);
-    memcpy(s->work[0] + s->sys.n, s->u, sizeof s->u);
-    memcpy(s->work[1] + s->sys.n, s->u, sizeof s->u);
+    memcpy(s->v[0] + s->sys.n, s->u, sizeof s->u);
+    memcpy(s->v[1] + s->sys.n, s->u, sizeof s->u);
 }
 
 const double *sins_stepper_states(const SinsStepper *s)
 {
-    return s->work[s->current];
+    return s->v[s->current];
 }
 
 void sins_stepper_set_states(SinsStepper *s, const double *z)
 {
-    memcpy(s->work[s->current], z, (size_t)s->sys.n * sizeof *z);
+    memcpy(s->v[s->current], z, (size_t)s->sys.n * sizeof *z);
 }
 
 /* The cached discretisation for h, computed on first use (least recently used evicted). */
@@ -131,21 +185,23 @@ int sins_stepper_step(SinsStepper *s, double h)
 {
     const int n = s->sys.n;
     const SinsDiscretisation *d = sins_stepper_discretisation(s, rounded_step(s, h));
-    double *v = s->work[s->current], *next = s->work[1 - s->current];
-    int k;
+    double *v = s->v[s->current], *next = s->v[1 - s->current];
+    int i, e;
     if (d == NULL) {
         return -1;
     }
-    /* v = [z; u; n], the order of stepper.py's single product; the next z overwrites the
-     * other vector's first SINS_PADDED entries, so its u is written again after */
+    /* z+ = [Phi Gamma S] [z; u; n] over the nonzeros, the order of stepper.py's single
+     * product; both vectors hold u after z */
     if (s->params.noise_enabled) {
         sins_normals_take(&s->normals, v + n + SINS_N_INPUTS, (unsigned)n);
-        sins_kernel_sample(&d->sample, 1, v, next);
-    } else {
-        sins_kernel_sample(&d->sample, 0, v, next);
     }
-    for (k = 0; k < SINS_N_INPUTS; ++k) {
-        next[n + k] = s->u[k];
+    for (i = 0; i < n; ++i) {
+        const int end = s->params.noise_enabled ? d->start[i + 1] : d->mean_end[i];
+        double sum = 0.0;
+        for (e = d->start[i]; e < end; ++e) {
+            sum += d->value[e] * v[d->col[e]];
+        }
+        next[i] = sum;
     }
     s->current = 1 - s->current;
     sins_covariance_step(&s->covariance, d);
@@ -157,7 +213,7 @@ int sins_stepper_step(SinsStepper *s, double h)
 void sins_stepper_outputs(const SinsStepper *s, double out[SINS_N_OUTPUTS])
 {
     const SinsSystem *sys = &s->sys;
-    const double *z = s->work[s->current];
+    const double *z = s->v[s->current];
     int i, j, k;
     double total[SINS_N_INPUTS];
     for (i = 0; i < SINS_N_OUTPUTS; ++i) {

@@ -13,7 +13,10 @@
  * Phi, Gamma, Qd, S are computed once per distinct step size (LRU cache), for the step size
  * rounded as discretize.canonical_step rounds it: a master's communication points jitter in
  * the last bits (FMPy's h = (k+1)*0.01 - k*0.01), and one nominal step must get one
- * discretisation, at its nominal value, exactly as in the Python FMU. */
+ * discretisation, at its nominal value, exactly as in the Python FMU.
+ *
+ * A stepper owns one allocation (its arena) holding every array whose size follows from
+ * the number of states n: copy it with sins_stepper_clone, never by assignment. */
 #ifndef SINS_CORE_H
 #define SINS_CORE_H
 
@@ -43,9 +46,11 @@ enum {
 typedef struct {
     SinsParams params;
     SinsSystem sys;
-    /* v = [z; u; n] of a step, twice: a step reads work[current] and writes the next z into
-     * the other (whole lane groups, no copy); z is work[current][0 .. n-1]. */
-    double work[2][SINS_SAMPLE_COLUMNS];
+    void *arena;       /* the arrays below that have n-dependent sizes */
+    size_t arena_size; /* [bytes] */
+    /* v = [z; u; n] of a step (2 n + SINS_N_INPUTS), twice: a step reads v[current] and
+     * writes the next z into the other; z is v[current][0 .. n-1]. */
+    double *v[2];
     int current;
     SinsCovariance covariance; /* P */
     int sigma_output[SINS_N_ERROR]; /* output index of each covariance row */
@@ -58,20 +63,30 @@ typedef struct {
     uint64_t cache_used[SINS_CACHE_SIZE]; /* LRU stamp; 0 = empty slot */
     uint64_t cache_clock;
     uint64_t cache_misses; /* discretisations computed (for tests of the cache) */
+    /* a memo of sins_canonical_step, a pure function: a collision costs only time */
     double memo_raw[SINS_STEP_MEMO];       /* raw h as the master passed it [s] */
     double memo_canonical[SINS_STEP_MEMO]; /* its sins_canonical_step, 0 = empty [s] */
 } SinsStepper;
 
-/* The step size step [s] rounded to the significant digits a master's arithmetic leaves
- * sound at time [s] (discretize.canonical_step): 16 eps (1 + |time|/step) of jitter allows
- * min(15, max(6, floor(-log10(jitter)))) digits. */
-double sins_canonical_step(double step, double time);
+/* Relative distance within which a step size is taken as a decimal of fewer digits. */
+#define SINS_STEP_TOLERANCE 3e-9
 
-/* v of a step reaches row SINS_PADDED - 1 of the sample columns. */
-typedef char work_vector_holds_padded_rows[SINS_SAMPLE_COLUMNS >= SINS_PADDED ? 1 : -1];
+/* The step size step [s] as discretised (discretize.canonical_step, a function of step
+ * alone): the decimal of fewest significant digits (1 .. 15) within
+ * SINS_STEP_TOLERANCE step of it. */
+double sins_canonical_step(double step);
 
-/* Set up a run for validated parameters p and reset it to t = 0. */
-void sins_stepper_init(SinsStepper *s, const SinsParams *p);
+/* Set up a run for validated parameters p and reset it to t = 0: s is zeroed memory or a
+ * stepper set up before (whose arena it reuses or releases). Returns 0, or -1 out of
+ * memory (s then holds no arena). */
+int sins_stepper_init(SinsStepper *s, const SinsParams *p);
+
+/* Release the arena of s (zeroed memory or a set-up stepper); s holds no run after. */
+void sins_stepper_release(SinsStepper *s);
+
+/* dst = a copy of src with its own arena (dst: zeroed memory or a set-up stepper, whose
+ * arena is released). Returns 0, or -1 out of memory (dst then holds no arena). */
+int sins_stepper_clone(SinsStepper *dst, const SinsStepper *src);
 
 /* Back to t = 0: initial errors, fresh initial bias draws, P at t = 0 (cache kept). */
 void sins_stepper_reset(SinsStepper *s);

@@ -4,26 +4,39 @@
 #include <math.h>
 #include <string.h>
 
-
-#define MAXN SINS_MAX_STATES
-#define P SINS_PADDED /* row stride of every matrix here: whole vectors, zeros after column n */
-
-/* src (n x n, row stride n) into dst (row stride P, zeros after column n). */
-static void to_padded(int n, const double *src, double *dst)
+static void pattern_layout(SinsPattern *p, int n, SinsArena *arena)
 {
-    int i;
-    memset(dst, 0, (size_t)(n * P) * sizeof *dst);
-    for (i = 0; i < n; ++i) {
-        memcpy(dst + i * P, src + i * n, (size_t)n * sizeof *src);
-    }
+    p->start = sins_arena_ints(arena, (size_t)n + 1);
+    p->col = sins_arena_ints(arena, (size_t)n * (size_t)n);
 }
 
-static void from_padded(int n, const double *src, double *dst)
+void sins_covariance_layout(SinsCovariance *c, int n, int m, SinsArena *arena)
 {
-    int i;
-    for (i = 0; i < n; ++i) {
-        memcpy(dst + i * n, src + i * P, (size_t)n * sizeof *src);
+    const size_t nn = (size_t)n * (size_t)n;
+    int slot, k;
+    for (slot = 0; slot < SINS_BLOCK_CACHE; ++slot) {
+        SinsBlockOperators *ops = &c->ops[slot];
+        ops->phi = sins_arena_doubles(arena, nn);
+        ops->qd = sins_arena_doubles(arena, nn);
+        ops->group = sins_arena_ints(arena, (size_t)n);
+        ops->member = sins_arena_ints(arena, (size_t)n);
+        ops->slot = sins_arena_ints(arena, nn);
+        ops->factor = sins_arena_doubles(arena, nn);
+        ops->a_rows = sins_arena_doubles(arena, (size_t)m * (size_t)n * SINS_BLOCK);
+        ops->q_diag = sins_arena_doubles(arena, (size_t)m * SINS_BLOCK);
+        ops->a_end = sins_arena_doubles(arena, nn);
+        ops->q_end = sins_arena_doubles(arena, nn);
+        pattern_layout(&ops->a_end_pattern, n, arena);
     }
+    c->base = sins_arena_doubles(arena, nn);
+    c->sigma_stack = sins_arena_doubles(arena, (size_t)m * SINS_BLOCK);
+    c->weights = sins_arena_doubles(arena, nn);
+    c->dense = sins_arena_ints(arena, (size_t)n);
+    c->diagonal = sins_arena_ints(arena, (size_t)n);
+    for (k = 0; k < 6; ++k) {
+        c->work[k] = sins_arena_doubles(arena, nn);
+    }
+    pattern_layout(&c->pattern, n, arena);
 }
 
 /* Branch-free: whether an entry is zero is unpredictable, and mispredictions cost more
@@ -35,39 +48,53 @@ static void pattern_of(int n, const double *a, SinsPattern *p)
         p->start[i] = count;
         for (j = 0; j < n; ++j) {
             p->col[count] = j;
-            count += a[i * P + j] != 0.0;
+            count += a[i * n + j] != 0.0;
         }
     }
     p->start[n] = count;
 }
 
-/* out = a b for n x n matrices, over the nonzeros of a; out must not alias b. */
-static void sparse_multiply(int n, const double *a, const SinsPattern *pa, const double *b,
-                            double *out)
+/* out = a b for the rows x n matrix a (nonzeros pa) and the n x n matrix b; out must not
+ * alias b. */
+static void sparse_multiply(int rows, int n, const double *a, const SinsPattern *pa,
+                            const double *b, double *out)
 {
-    sins_kernel_sparse_rows(n, a, pa->start, pa->col, b, out);
+    int i, e, j;
+    for (i = 0; i < rows; ++i) {
+        double *row = out + i * n;
+        for (j = 0; j < n; ++j) {
+            row[j] = 0.0;
+        }
+        for (e = pa->start[i]; e < pa->start[i + 1]; ++e) {
+            const double x = a[i * n + pa->col[e]];
+            const double *source = b + pa->col[e] * n;
+            for (j = 0; j < n; ++j) {
+                row[j] += x * source[j];
+            }
+        }
+    }
 }
 
 /* out = a m a^T + q for symmetric m and q, exactly symmetric, as a (a m)^T + q, with pa the
- * nonzeros of a; out must not alias m or work (2 scratch matrices, stride MAXN P). */
+ * nonzeros of a; out must not alias m or work (2 scratch matrices). */
 static void sandwich(int n, const double *a, const SinsPattern *pa, const double *m,
-                     const double *q, double *out, double *work)
+                     const double *q, double *out, double *work[2])
 {
-    double *am = work, *transposed = work + MAXN * P;
+    double *am = work[0], *transposed = work[1];
     int i, j;
-    sparse_multiply(n, a, pa, m, am);
-    for (i = 0; i < n; ++i) { /* the padding of transposed stays zero */
+    sparse_multiply(n, n, a, pa, m, am);
+    for (i = 0; i < n; ++i) {
         for (j = 0; j < n; ++j) {
-            transposed[j * P + i] = am[i * P + j];
+            transposed[j * n + i] = am[i * n + j];
         }
     }
-    sparse_multiply(n, a, pa, transposed, out);
+    sparse_multiply(n, n, a, pa, transposed, out);
     for (i = 0; i < n; ++i) {
         for (j = 0; j < i; ++j) {
-            out[i * P + j] += q[i * P + j];
-            out[j * P + i] = out[i * P + j];
+            out[i * n + j] += q[i * n + j];
+            out[j * n + i] = out[i * n + j];
         }
-        out[i * P + i] += q[i * P + i];
+        out[i * n + i] += q[i * n + i];
     }
 }
 
@@ -81,7 +108,7 @@ static void prepare_sigmas(SinsCovariance *c, const SinsBlockOperators *ops)
     memset(merged, 0, (size_t)(groups * groups) * sizeof *merged);
     for (k = 0; k < n; ++k) { /* P0 summed over the states of each coordinate */
         for (k2 = k; k2 < n; ++k2) {
-            merged[ops->slot[k * n + k2]] += ops->factor[k * n + k2] * c->base[k * P + k2];
+            merged[ops->slot[k * n + k2]] += ops->factor[k * n + k2] * c->base[k * n + k2];
         }
     }
     c->dense_count = c->diagonal_count = 0;
@@ -99,79 +126,115 @@ static void prepare_sigmas(SinsCovariance *c, const SinsBlockOperators *ops)
 }
 
 /* The 1-sigma of the running block's chunk of SINS_SIGMA_CHUNK steps that holds the current
- * step into sigma_stack. Called when a block starts and when it enters a chunk, so a block
- * cut short by another step size computes no more than its chunk, and the steps a restore
- * skips are never computed. */
+ * step into sigma_stack: per row r and step j, q_diag[r][j] + sum over c <= k of
+ * w[c][k] a_c a_k with a_c = A_j[r] in coordinate c, over the dense coordinates in full
+ * and the diagonal ones alone. Called when a block starts and when it enters a chunk, so a
+ * block cut short by another step size computes no more than its chunk, and the steps a
+ * restore skips are never computed. */
 static void block_sigmas(SinsCovariance *c)
 {
     const SinsBlockOperators *ops = &c->ops[c->block_slot];
-    const int first = (c->offset - 1) / SINS_SIGMA_CHUNK * SINS_SIGMA_CHUNK;
-    sins_kernel_block_sigmas(ops->groups, c->m, c->weights, c->dense, c->dense_count,
-                             c->diagonal, c->diagonal_count, ops->a_rows, ops->q_diag, first,
-                             SINS_SIGMA_CHUNK, c->sigma_stack);
-}
-
-/* A_j, Q_j for j = last into a, q: A_1 = Phi, Q_1 = Qd, A_j+1 = Phi A_j,
- * Q_j+1 = Phi Q_j Phi^T + Qd. work holds 3 scratch matrices (stride MAXN P). */
-static void powers(int n, const double *phi, const double *qd, int last, double *a, double *q,
-                   double *work)
-{
-    static const SinsPattern empty;
-    SinsPattern pphi = empty;
-    int j;
-    const size_t bytes = (size_t)(n * P) * sizeof *a;
-    pattern_of(n, phi, &pphi);
-    memcpy(a, phi, bytes);
-    memcpy(q, qd, bytes);
-    for (j = 1; j < last; ++j) {
-        sparse_multiply(n, phi, &pphi, a, work);
-        memcpy(a, work, bytes);
-        sandwich(n, phi, &pphi, q, qd, work, work + MAXN * P);
-        memcpy(q, work, bytes);
+    const int groups = ops->groups, first = (c->offset - 1) / SINS_SIGMA_CHUNK * SINS_SIGMA_CHUNK;
+    const double *w = c->weights;
+    int r, i, k, j;
+    for (r = 0; r < c->m; ++r) {
+        const double *a = ops->a_rows + (size_t)r * groups * SINS_BLOCK + first;
+        double variance[SINS_SIGMA_CHUNK], t[SINS_SIGMA_CHUNK];
+        memcpy(variance, ops->q_diag + r * SINS_BLOCK + first, sizeof variance);
+        for (i = 0; i < c->dense_count; ++i) {
+            const int row = c->dense[i];
+            const double *a_row = a + row * SINS_BLOCK;
+            for (j = 0; j < SINS_SIGMA_CHUNK; ++j) {
+                t[j] = 0.0;
+            }
+            for (k = row; k < groups; ++k) { /* w is zero below the diagonal */
+                const double weight = w[row * groups + k];
+                const double *a_k = a + k * SINS_BLOCK;
+                for (j = 0; j < SINS_SIGMA_CHUNK; ++j) {
+                    t[j] += weight * a_k[j];
+                }
+            }
+            for (j = 0; j < SINS_SIGMA_CHUNK; ++j) {
+                variance[j] += a_row[j] * t[j];
+            }
+        }
+        for (i = 0; i < c->diagonal_count; ++i) {
+            const int row = c->diagonal[i];
+            const double weight = w[row * groups + row];
+            const double *a_row = a + row * SINS_BLOCK;
+            for (j = 0; j < SINS_SIGMA_CHUNK; ++j) {
+                variance[j] += weight * (a_row[j] * a_row[j]);
+            }
+        }
+        for (j = 0; j < SINS_SIGMA_CHUNK; ++j) {
+            /* a variance >= 0 up to rounding; fabs keeps a rounding residue from a NaN */
+            c->sigma_stack[r * SINS_BLOCK + first + j] = sqrt(fabs(variance[j]));
+        }
     }
 }
 
+/* A_j, Q_j for j = last into a, q: A_1 = Phi, Q_1 = Qd, A_j+1 = Phi A_j,
+ * Q_j+1 = Phi Q_j Phi^T + Qd. work holds 3 scratch matrices; uses c->pattern. */
+static void powers(SinsCovariance *c, const double *phi, const double *qd, int last, double *a,
+                   double *q, double *work[3])
+{
+    const int n = c->n;
+    const size_t bytes = (size_t)(n * n) * sizeof *a;
+    int j;
+    pattern_of(n, phi, &c->pattern);
+    memcpy(a, phi, bytes);
+    memcpy(q, qd, bytes);
+    for (j = 1; j < last; ++j) {
+        sparse_multiply(n, n, phi, &c->pattern, a, work[0]);
+        memcpy(a, work[0], bytes);
+        sandwich(n, phi, &c->pattern, q, qd, work[0], work + 1);
+        memcpy(q, work[0], bytes);
+    }
+}
+
+typedef char blocks_are_whole_sigma_chunks[SINS_BLOCK % SINS_SIGMA_CHUNK == 0 ? 1 : -1];
 typedef char block_is_a_power_of_two[(SINS_BLOCK & (SINS_BLOCK - 1)) == 0 ? 1 : -1];
 
 /* The block's rows of A_j and diagonals of Q_j, j = 1 .. SINS_BLOCK, into ops->a_rows and
  * ops->q_diag, from the m rows alone: R_j, the rows of A_j, by R_j+1 = R_j Phi, and
  * Q_j[row][row] as the sum of the quadratic forms R_i Qd R_i^T over i < j (R_0 the rows
- * of I). A fraction of the work of the whole A_j and Q_j. */
+ * of I). A fraction of the work of the whole A_j and Q_j. Uses c->pattern. */
 static void block_rows(SinsCovariance *c, SinsBlockOperators *ops)
 {
-    const int n = c->n, m = c->m;
+    const int n = c->n, m = c->m, groups = ops->groups;
     double *rows = c->work[0], *next = c->work[1], *rows_qd = c->work[2], *swap;
     double q[SINS_N_ERROR];
-    int start[SINS_N_ERROR + 1], col[SINS_N_ERROR * MAXN], r, k, j, g;
+    int r, k, j, g;
     for (r = 0; r <= m; ++r) { /* every entry of the rows: they are dense */
-        start[r] = r * n;
+        c->pattern.start[r] = r * n;
     }
     for (r = 0; r < m; ++r) {
         for (k = 0; k < n; ++k) {
-            col[r * n + k] = k;
+            c->pattern.col[r * n + k] = k;
         }
-        memcpy(rows + r * P, ops->phi + c->rows[r] * P, P * sizeof *rows);
-        q[r] = ops->qd[c->rows[r] * P + c->rows[r]];
+        memcpy(rows + r * n, ops->phi + c->rows[r] * n, (size_t)n * sizeof *rows);
+        q[r] = ops->qd[c->rows[r] * n + c->rows[r]];
     }
     for (j = 1;; ++j) {
         for (r = 0; r < m; ++r) {
-            for (g = 0; g < ops->groups; ++g) {
-                ops->a_rows[(r * MAXN + g) * SINS_BLOCK + (j - 1)] = rows[r * P + ops->member[g]];
+            for (g = 0; g < groups; ++g) {
+                ops->a_rows[((size_t)r * groups + g) * SINS_BLOCK + (j - 1)] =
+                    rows[r * n + ops->member[g]];
             }
             ops->q_diag[r * SINS_BLOCK + (j - 1)] = q[r];
         }
         if (j == SINS_BLOCK) {
             return;
         }
-        sins_kernel_sparse_rows(m, rows, start, col, ops->qd, rows_qd);
+        sparse_multiply(m, n, rows, &c->pattern, ops->qd, rows_qd);
         for (r = 0; r < m; ++r) {
             double form = 0.0;
             for (k = 0; k < n; ++k) {
-                form += rows_qd[r * P + k] * rows[r * P + k];
+                form += rows_qd[r * n + k] * rows[r * n + k];
             }
             q[r] += form;
         }
-        sins_kernel_sparse_rows(m, rows, start, col, ops->phi, next);
+        sparse_multiply(m, n, rows, &c->pattern, ops->phi, next);
         swap = rows;
         rows = next;
         next = swap;
@@ -181,18 +244,16 @@ static void block_rows(SinsCovariance *c, SinsBlockOperators *ops)
 /* A and Q of the whole block by doubling: A_2j = A_j A_j, Q_2j = A_j Q_j A_j^T + Q_j. */
 static void block_end(SinsCovariance *c, SinsBlockOperators *ops)
 {
-    static const SinsPattern empty;
     const int n = c->n;
-    const size_t bytes = (size_t)(n * P) * sizeof *ops->a_end;
+    const size_t bytes = (size_t)(n * n) * sizeof *ops->a_end;
     int j;
     memcpy(ops->a_end, ops->phi, bytes);
     memcpy(ops->q_end, ops->qd, bytes);
     for (j = 1; j < SINS_BLOCK; j *= 2) {
-        SinsPattern pa = empty;
-        pattern_of(n, ops->a_end, &pa);
-        sandwich(n, ops->a_end, &pa, ops->q_end, ops->q_end, c->work[3], c->work[1]);
+        pattern_of(n, ops->a_end, &c->pattern);
+        sandwich(n, ops->a_end, &c->pattern, ops->q_end, ops->q_end, c->work[3], c->work + 1);
         memcpy(ops->q_end, c->work[3], bytes);
-        sparse_multiply(n, ops->a_end, &pa, ops->a_end, c->work[0]);
+        sparse_multiply(n, n, ops->a_end, &c->pattern, ops->a_end, c->work[0]);
         memcpy(ops->a_end, c->work[0], bytes);
     }
     pattern_of(n, ops->a_end, &ops->a_end_pattern);
@@ -211,7 +272,7 @@ static int joins(const SinsCovariance *c, const SinsBlockOperators *ops, int s, 
             return 0;
         }
     }
-    if (phi[s * P + s] != phi[t * P + t]) {
+    if (phi[s * n + s] != phi[t * n + t]) {
         return 0;
     }
     for (i = 0; i < n; ++i) {
@@ -219,10 +280,10 @@ static int joins(const SinsCovariance *c, const SinsBlockOperators *ops, int s, 
             continue;
         }
         if (ops->group[i] == ops->group[t]) { /* a state of the coordinate (t included) */
-            if (phi[i * P + s] != 0.0 || phi[s * P + i] != 0.0) {
+            if (phi[i * n + s] != 0.0 || phi[s * n + i] != 0.0) {
                 return 0;
             }
-        } else if (phi[i * P + s] != phi[i * P + t]) {
+        } else if (phi[i * n + s] != phi[i * n + t]) {
             return 0;
         }
     }
@@ -233,12 +294,13 @@ static int joins(const SinsCovariance *c, const SinsBlockOperators *ops, int s, 
  * coordinate it can, else starts one. */
 static void merge_states(const SinsCovariance *c, SinsBlockOperators *ops)
 {
+    const int n = c->n;
     int s, s2, g;
     ops->groups = 0;
-    for (s = 0; s < c->n; ++s) {
+    for (s = 0; s < n; ++s) {
         ops->group[s] = -1;
     }
-    for (s = 0; s < c->n; ++s) {
+    for (s = 0; s < n; ++s) {
         for (g = 0; g < ops->groups; ++g) {
             if (joins(c, ops, s, ops->member[g])) {
                 ops->group[s] = g;
@@ -252,12 +314,12 @@ static void merge_states(const SinsCovariance *c, SinsBlockOperators *ops)
     }
     /* P0 (symmetric) into the upper triangle of the merged form: an entry above the
      * diagonal stands for itself and its mirror, and lands on or above the diagonal */
-    for (s = 0; s < c->n; ++s) {
-        for (s2 = s; s2 < c->n; ++s2) {
+    for (s = 0; s < n; ++s) {
+        for (s2 = s; s2 < n; ++s2) {
             const int g1 = ops->group[s], g2 = ops->group[s2];
             const int low = g1 < g2 ? g1 : g2, high = g1 < g2 ? g2 : g1;
-            ops->slot[s * c->n + s2] = low * ops->groups + high;
-            ops->factor[s * c->n + s2] = s == s2 ? 1.0 : 2.0;
+            ops->slot[s * n + s2] = low * ops->groups + high;
+            ops->factor[s * n + s2] = s == s2 ? 1.0 : 2.0;
         }
     }
 }
@@ -265,6 +327,7 @@ static void merge_states(const SinsCovariance *c, SinsBlockOperators *ops)
 /* The slot holding the operators of d->step, computed into the next slot if none does. */
 static int operators(SinsCovariance *c, const SinsDiscretisation *d)
 {
+    const size_t bytes = (size_t)(c->n * c->n) * sizeof(double);
     int slot;
     SinsBlockOperators *ops;
     for (slot = 0; slot < SINS_BLOCK_CACHE; ++slot) {
@@ -277,8 +340,8 @@ static int operators(SinsCovariance *c, const SinsDiscretisation *d)
     ops = &c->ops[slot];
     ++c->builds;
     ops->step = d->step;
-    to_padded(c->n, d->phi, ops->phi);
-    to_padded(c->n, d->qd, ops->qd);
+    memcpy(ops->phi, d->phi, bytes);
+    memcpy(ops->qd, d->qd, bytes);
     merge_states(c, ops);
     block_rows(c, ops);
     block_end(c, ops);
@@ -290,14 +353,13 @@ static void refresh_base_sigma(SinsCovariance *c)
     int r;
     for (r = 0; r < c->m; ++r) {
         const int row = c->rows[r];
-        c->sigma_base[r] = sqrt(fabs(c->base[row * P + row]));
+        c->sigma_base[r] = sqrt(fabs(c->base[row * c->n + row]));
     }
 }
 
 void sins_covariance_init(SinsCovariance *c, int n, const int *rows, int m)
 {
     int slot;
-    memset(c->work, 0, sizeof c->work); /* zero padding, kept by every product */
     c->n = n;
     c->m = m;
     memcpy(c->rows, rows, (size_t)m * sizeof *rows);
@@ -311,13 +373,24 @@ void sins_covariance_init(SinsCovariance *c, int n, const int *rows, int m)
     c->last_step = 0.0;
 }
 
-void sins_covariance_reset(SinsCovariance *c, const double *p0)
+/* Start again from P0 = base (already in place); block operators are kept. */
+static void restart(SinsCovariance *c)
 {
-    to_padded(c->n, p0, c->base);
     c->last_step = 0.0;
     c->offset = 0;
     c->block_slot = -1;
     refresh_base_sigma(c);
+}
+
+void sins_covariance_reset_diagonal(SinsCovariance *c, const double *sigma)
+{
+    const int n = c->n;
+    int i;
+    memset(c->base, 0, (size_t)(n * n) * sizeof *c->base);
+    for (i = 0; i < n; ++i) {
+        c->base[i * n + i] = sigma[i] * sigma[i];
+    }
+    restart(c);
 }
 
 double sins_covariance_sigma(const SinsCovariance *c, int r)
@@ -332,13 +405,11 @@ static void block_matrix(SinsCovariance *c, int slot, int offset, double *out)
     const SinsBlockOperators *ops = &c->ops[slot];
     const int n = c->n;
     if (offset < SINS_BLOCK) {
-        static const SinsPattern empty;
-        SinsPattern pa = empty;
-        powers(n, ops->phi, ops->qd, offset, c->work[3], c->work[4], c->work[0]);
-        pattern_of(n, c->work[3], &pa);
-        sandwich(n, c->work[3], &pa, c->base, c->work[4], out, c->work[0]);
+        powers(c, ops->phi, ops->qd, offset, c->work[3], c->work[4], c->work);
+        pattern_of(n, c->work[3], &c->pattern);
+        sandwich(n, c->work[3], &c->pattern, c->base, c->work[4], out, c->work);
     } else {
-        sandwich(n, ops->a_end, &ops->a_end_pattern, c->base, ops->q_end, out, c->work[0]);
+        sandwich(n, ops->a_end, &ops->a_end_pattern, c->base, ops->q_end, out, c->work);
     }
 }
 
@@ -351,25 +422,24 @@ static void start_block(SinsCovariance *c, int slot, int offset)
     block_sigmas(c);
 }
 
-/* The current P, padded, into out (not work[0 .. 4]). */
+/* The current P into out (not work[0 .. 4]). */
 static void current_matrix(SinsCovariance *c, double *out)
 {
     if (c->offset == 0) {
-        memcpy(out, c->base, (size_t)(c->n * P) * sizeof *out);
+        memcpy(out, c->base, (size_t)(c->n * c->n) * sizeof *out);
     } else {
         block_matrix(c, c->block_slot, c->offset, out);
     }
 }
 
-void sins_covariance_origin(const SinsCovariance *c, double *out)
+const double *sins_covariance_origin(const SinsCovariance *c)
 {
-    from_padded(c->n, c->base, out);
+    return c->base;
 }
 
 void sins_covariance_matrix(SinsCovariance *c, double *out)
 {
-    current_matrix(c, c->work[5]);
-    from_padded(c->n, c->work[5], out);
+    current_matrix(c, out);
 }
 
 void sins_covariance_step(SinsCovariance *c, const SinsDiscretisation *d)
@@ -384,18 +454,14 @@ void sins_covariance_step(SinsCovariance *c, const SinsDiscretisation *d)
         /* a block ends here only when it is used up, so its operators are those of h */
         if (c->offset) {
             block_matrix(c, c->block_slot, c->offset, c->work[5]);
-            memcpy(c->base, c->work[5], (size_t)(c->n * P) * sizeof *c->base);
+            memcpy(c->base, c->work[5], (size_t)(c->n * c->n) * sizeof *c->base);
         }
         start_block(c, operators(c, d), 1);
     } else {
-        static const SinsPattern empty;
-        SinsPattern pphi = empty;
-        double *current = c->work[5], *phi = c->work[3], *qd = c->work[4];
+        double *current = c->work[5];
         current_matrix(c, current);
-        to_padded(c->n, d->phi, phi);
-        to_padded(c->n, d->qd, qd);
-        pattern_of(c->n, phi, &pphi);
-        sandwich(c->n, phi, &pphi, current, qd, c->base, c->work[0]);
+        pattern_of(c->n, d->phi, &c->pattern);
+        sandwich(c->n, d->phi, &c->pattern, current, d->qd, c->base, c->work);
         c->block_slot = -1;
         c->offset = 0;
         refresh_base_sigma(c);
@@ -411,7 +477,8 @@ double sins_covariance_block_step(const SinsCovariance *c)
 void sins_covariance_restore(SinsCovariance *c, const double *origin, int offset,
                              double last_step, const SinsDiscretisation *block)
 {
-    sins_covariance_reset(c, origin);
+    memmove(c->base, origin, (size_t)(c->n * c->n) * sizeof *c->base);
+    restart(c);
     c->last_step = last_step;
     if (offset > 0) {
         start_block(c, operators(c, block), offset);

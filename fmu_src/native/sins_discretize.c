@@ -7,12 +7,15 @@
 
 #include "sins_expm.h"
 
-void sins_psd_sqrt(int n, const double *q, double *s, double pivot_tolerance)
+int sins_psd_sqrt(int n, const double *q, double *s, double pivot_tolerance)
 {
-    double scale[SINS_MAX_STATES], inv[SINS_MAX_STATES];
-    double c[SINS_MAX_STATES * SINS_MAX_STATES];
-    double lower[SINS_MAX_STATES * SINS_MAX_STATES];
+    const size_t nn = (size_t)n * (size_t)n;
+    double *scale = malloc((2 * (size_t)n + 2 * nn) * sizeof *scale);
+    double *inv = scale + n, *c = inv + n, *lower = c + nn;
     int i, j, k;
+    if (scale == NULL) {
+        return -1;
+    }
     for (i = 0; i < n; ++i) {
         const double d = q[i * n + i];
         scale[i] = sqrt(d > 0.0 ? d : 0.0);
@@ -55,6 +58,21 @@ void sins_psd_sqrt(int n, const double *q, double *s, double pivot_tolerance)
             s[i * n + j] = lower[i * n + j] * scale[i];
         }
     }
+    free(scale);
+    return 0;
+}
+
+void sins_discretisation_layout(SinsDiscretisation *d, int n, SinsArena *arena)
+{
+    const size_t nn = (size_t)n * (size_t)n;
+    d->phi = sins_arena_doubles(arena, nn);
+    d->gamma = sins_arena_doubles(arena, (size_t)n * SINS_N_INPUTS);
+    d->qd = sins_arena_doubles(arena, nn);
+    d->sqrt_qd = sins_arena_doubles(arena, nn);
+    d->start = sins_arena_ints(arena, (size_t)n + 1);
+    d->mean_end = sins_arena_ints(arena, (size_t)n);
+    d->col = sins_arena_ints(arena, (size_t)n * (2 * (size_t)n + SINS_N_INPUTS));
+    d->value = sins_arena_doubles(arena, (size_t)n * (2 * (size_t)n + SINS_N_INPUTS));
 }
 
 /* Entry (i, k) of [Phi Gamma S]. */
@@ -69,51 +87,35 @@ static double transition_entry(int n, const SinsDiscretisation *d, int i, int k)
     return d->sqrt_qd[i * n + (k - n - SINS_N_INPUTS)];
 }
 
-/* The class (sins_kernels.h) of the row-group range [first, last]. */
-static int sample_class(int first, int last)
+/* The nonzeros of [Phi Gamma S] by rows (the columns in order: [Phi Gamma] first). */
+static void pack_rows(int n, SinsDiscretisation *d)
 {
-    static const int first_class[SINS_ROW_GROUPS] = {0, 4, 7, 9};
-    return first_class[first] + (last - first);
-}
-
-/* [Phi Gamma S] into d->sample: the nonzero columns by class, [Phi Gamma] first in each. */
-static void pack_sample_columns(int n, SinsDiscretisation *d)
-{
-    SinsSampleColumns *m = &d->sample;
-    int first[SINS_SAMPLE_COLUMNS], last[SINS_SAMPLE_COLUMNS];
-    int k, i, q, g, column = 0, offset = 0;
-    for (k = 0; k < 2 * n + SINS_N_INPUTS; ++k) {
-        first[k] = -1;
-        for (i = 0; i < n; ++i) {
-            if (transition_entry(n, d, i, k) != 0.0) {
-                first[k] = first[k] < 0 ? i / SINS_ROW_GROUP : first[k];
-                last[k] = i / SINS_ROW_GROUP;
-            }
-        }
-    }
-    for (q = 0; q < SINS_SAMPLE_CLASSES; ++q) {
-        m->start[q] = column;
-        m->data_start[q] = offset;
-        m->count[q] = m->mean_count[q] = 0;
+    int i, k, count = 0;
+    for (i = 0; i < n; ++i) {
+        d->start[i] = count;
         for (k = 0; k < 2 * n + SINS_N_INPUTS; ++k) {
-            if (first[k] < 0 || sample_class(first[k], last[k]) != q) {
-                continue;
+            const double x = transition_entry(n, d, i, k);
+            if (k == n + SINS_N_INPUTS) {
+                d->mean_end[i] = count;
             }
-            for (g = first[k]; g <= last[k]; ++g) {
-                for (i = g * SINS_ROW_GROUP; i < (g + 1) * SINS_ROW_GROUP; ++i) {
-                    m->data[offset++] = i < n ? transition_entry(n, d, i, k) : 0.0;
-                }
+            if (x != 0.0) {
+                d->col[count] = k;
+                d->value[count++] = x;
             }
-            m->source[column++] = k;
-            ++m->count[q];
-            m->mean_count[q] += k < n + SINS_N_INPUTS;
         }
     }
+    d->start[n] = count;
 }
 
 int sins_discretise(const SinsSystem *sys, double h, SinsDiscretisation *out)
 {
-    const int n = sys->n, m = SINS_N_INPUTS, na = sys->n + SINS_N_INPUTS, nv = 2 * sys->n;
+    return sins_discretise_model(sys->n, sys->F, sys->B, sys->Qc, h, out);
+}
+
+int sins_discretise_model(int n, const double *F, const double *B, const double *Qc, double h,
+                          SinsDiscretisation *out)
+{
+    const int m = SINS_N_INPUTS, na = n + SINS_N_INPUTS, nv = 2 * n;
     double *aug = calloc((size_t)(na * na), sizeof *aug);
     double *exp_aug = calloc((size_t)(na * na), sizeof *exp_aug);
     double *vl = calloc((size_t)(nv * nv), sizeof *vl);
@@ -126,10 +128,10 @@ int sins_discretise(const SinsSystem *sys, double h, SinsDiscretisation *out)
     out->step = h;
     for (i = 0; i < n; ++i) {
         for (j = 0; j < n; ++j) {
-            aug[i * na + j] = sys->F[i * n + j] * h;
+            aug[i * na + j] = F[i * n + j] * h;
         }
         for (k = 0; k < m; ++k) {
-            aug[i * na + n + k] = sys->B[i * m + k] * h;
+            aug[i * na + n + k] = B[i * m + k] * h;
         }
     }
     if (sins_balanced_expm((size_t)na, aug, exp_aug) != 0) {
@@ -144,16 +146,16 @@ int sins_discretise(const SinsSystem *sys, double h, SinsDiscretisation *out)
         }
     }
     for (i = 0; i < n * n; ++i) {
-        if (fabs(sys->Qc[i]) > qc_scale) {
-            qc_scale = fabs(sys->Qc[i]);
+        if (fabs(Qc[i]) > qc_scale) {
+            qc_scale = fabs(Qc[i]);
         }
     }
     if (qc_scale > 0.0) {
         for (i = 0; i < n; ++i) {
             for (j = 0; j < n; ++j) {
-                vl[i * nv + j] = -sys->F[i * n + j] * h;
-                vl[i * nv + n + j] = (sys->Qc[i * n + j] / qc_scale) * h;
-                vl[(n + i) * nv + n + j] = sys->F[j * n + i] * h;
+                vl[i * nv + j] = -F[i * n + j] * h;
+                vl[i * nv + n + j] = (Qc[i * n + j] / qc_scale) * h;
+                vl[(n + i) * nv + n + j] = F[j * n + i] * h;
             }
         }
         if (sins_balanced_expm((size_t)nv, vl, exp_vl) != 0) {
@@ -179,8 +181,10 @@ int sins_discretise(const SinsSystem *sys, double h, SinsDiscretisation *out)
     } else {
         memset(out->qd, 0, (size_t)(n * n) * sizeof *out->qd);
     }
-    sins_psd_sqrt(n, out->qd, out->sqrt_qd, SINS_PIVOT_TOLERANCE);
-    pack_sample_columns(n, out);
+    if (sins_psd_sqrt(n, out->qd, out->sqrt_qd, SINS_PIVOT_TOLERANCE) != 0) {
+        goto done;
+    }
+    pack_rows(n, out);
     rc = 0;
 done:
     free(aug);

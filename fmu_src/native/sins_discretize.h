@@ -8,30 +8,45 @@
 #ifndef SINS_DISCRETIZE_H
 #define SINS_DISCRETIZE_H
 
-#include "sins_kernels.h"
 #include "sins_memory.h"
 #include "sins_model.h"
 
 /* Relative Cholesky pivot below which a direction of Qd is treated as noise-free. */
 #define SINS_PIVOT_TOLERANCE 1e-12
 
-
+/* The discrete model of one step size, for n states; its arrays come from an arena
+ * (sins_discretisation_layout). */
 typedef struct {
-    double step; /* h [s] */
-    double phi[SINS_MAX_STATES * SINS_MAX_STATES];
-    double gamma[SINS_MAX_STATES * SINS_N_INPUTS]; /* stride SINS_N_INPUTS */
-    double qd[SINS_MAX_STATES * SINS_MAX_STATES];
-    double sqrt_qd[SINS_MAX_STATES * SINS_MAX_STATES]; /* lower triangular */
-    SinsSampleColumns sample; /* [Phi Gamma S] for the sample step z+ = [Phi Gamma S] v */
+    double step;     /* h [s] */
+    double *phi;     /* n x n */
+    double *gamma;   /* n x SINS_N_INPUTS */
+    double *qd;      /* n x n */
+    double *sqrt_qd; /* n x n, lower triangular */
+    /* [Phi Gamma S] by rows over its nonzeros, for the sample step z+ = [Phi Gamma S] v
+     * with v = [z; u; n]: row i's entries start[i] .. start[i + 1] - 1 (value, column of
+     * v), those of [Phi Gamma] first, up to mean_end[i] */
+    int *start;    /* n + 1 */
+    int *mean_end; /* n */
+    int *col;      /* n (2 n + SINS_N_INPUTS) at most */
+    double *value;
 } SinsDiscretisation;
+
+/* Take d's arrays for n states from arena (sins_memory.h). */
+void sins_discretisation_layout(SinsDiscretisation *d, int n, SinsArena *arena);
 
 /* Lower-triangular s (n x n) with s s^T = q for symmetric positive semi-definite q:
  * Cholesky, in natural order, of the correlation form D^-1 q D^-1 (D = sqrt(diag q)); a
- * pivot <= tolerance leaves its column zero; no jitter (discretize.psd_sqrt). */
-void sins_psd_sqrt(int n, const double *q, double *s, double pivot_tolerance);
+ * pivot <= tolerance leaves its column zero; no jitter (discretize.psd_sqrt). Returns 0,
+ * or -1 out of memory. */
+int sins_psd_sqrt(int n, const double *q, double *s, double pivot_tolerance);
 
-/* Discretise sys for the step h [s] (finite, > 0). Returns 0, or -1 on failure
+/* Discretise dz/dt = F z + B u + G w (F, Qc = G G^T n x n, B n x SINS_N_INPUTS, row-major)
+ * for the step h [s] (finite, > 0) into out (laid out for n). Returns 0, or -1 on failure
  * (allocation, singular Pade denominator). */
+int sins_discretise_model(int n, const double *F, const double *B, const double *Qc, double h,
+                          SinsDiscretisation *out);
+
+/* The same for the system sys. */
 int sins_discretise(const SinsSystem *sys, double h, SinsDiscretisation *out);
 
 #endif

@@ -17,6 +17,12 @@ void sins_instance_init(SinsInstance *inst)
     memset(inst->outputs, 0, sizeof inst->outputs);
 }
 
+void sins_instance_release(SinsInstance *inst)
+{
+    sins_stepper_release(&inst->model.run);
+    inst->model.has_run = 0;
+}
+
 void sins_instance_enter_initialization(SinsInstance *inst)
 {
     inst->model.phase = SINS_PHASE_INITIALIZATION;
@@ -89,10 +95,13 @@ int sins_instance_exit_initialization(SinsInstance *inst)
     inst->init_error[0] = '\0';
     if (rejection(inst, inst->init_error, sizeof inst->init_error) == 0) {
         double ext[SINS_N_INPUTS];
-        sins_stepper_init(&inst->model.run, &inst->model.params);
-        external_inputs(inst, ext);
-        sins_stepper_set_external(&inst->model.run, ext);
-        inst->model.has_run = 1;
+        if (sins_stepper_init(&inst->model.run, &inst->model.params) != 0) {
+            snprintf(inst->init_error, sizeof inst->init_error, "out of memory for the run");
+        } else {
+            external_inputs(inst, ext);
+            sins_stepper_set_external(&inst->model.run, ext);
+            inst->model.has_run = 1;
+        }
     }
     refresh_outputs(inst);
     if (inst->init_error[0] == '\0') {

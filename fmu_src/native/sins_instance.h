@@ -30,8 +30,11 @@ typedef struct {
     double outputs[SINS_N_OUTPUTS];
 } SinsInstance;
 
-/* Defaults, no run, phase instantiated (also what reset does). */
+/* Defaults, no run, phase instantiated (also what reset does; the memory of a run is
+ * kept for the next). inst is zeroed memory or an instance set up before. */
 void sins_instance_init(SinsInstance *inst);
+/* Release the memory of the run (before the instance itself is freed). */
+void sins_instance_release(SinsInstance *inst);
 void sins_instance_enter_initialization(SinsInstance *inst);
 /* SINS_OK, or SINS_LOGGED with the reason the run is rejected in inst->message. */
 int sins_instance_exit_initialization(SinsInstance *inst);

@@ -1,28 +1,34 @@
-/* Aligned allocations (see sins_memory.h). */
-#if !defined(_POSIX_C_SOURCE) || _POSIX_C_SOURCE < 200112L
-#undef _POSIX_C_SOURCE
-#define _POSIX_C_SOURCE 200112L /* posix_memalign */
-#endif
+/* Allocations and arenas (see sins_memory.h). */
 #include "sins_memory.h"
 
 #include <stdlib.h>
-#include <string.h>
 
 void *sins_alloc(size_t size)
 {
-#if SINS_ALIGNMENT > 0
-    void *p = NULL;
-    if (posix_memalign(&p, SINS_ALIGNMENT, size) != 0) {
-        return NULL;
-    }
-    memset(p, 0, size);
-    return p;
-#else
     return calloc(1, size);
-#endif
 }
 
 void sins_release(void *p)
 {
     free(p);
+}
+
+/* count items of size bytes, every take a multiple of 8 bytes from the start of the block
+ * (whose allocation is aligned for any type) */
+static void *take(SinsArena *arena, size_t count, size_t size)
+{
+    const size_t bytes = (count * size + 7u) / 8u * 8u;
+    void *p = arena->base != NULL ? arena->base + arena->used : NULL;
+    arena->used += bytes;
+    return p;
+}
+
+double *sins_arena_doubles(SinsArena *arena, size_t count)
+{
+    return take(arena, count, sizeof(double));
+}
+
+int *sins_arena_ints(SinsArena *arena, size_t count)
+{
+    return take(arena, count, sizeof(int));
 }

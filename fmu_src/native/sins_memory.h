@@ -1,26 +1,27 @@
-/* Zeroed allocations aligned for the vector kernels.
+/* Zeroed allocations, and arenas: the arrays of one run, whose sizes follow from its number
+ * of states n, laid out in one allocation.
  *
- * The per-step matrices are read in 64-byte vectors; a vector that straddles two cache
- * lines costs two loads, so SINS_ALIGNED puts those arrays on 64-byte boundaries (measured:
- * about 15 % of a 27-state step). The attribute promises the compiler the alignment, so
- * every object holding such an array must come from sins_alloc (or be static). Where no
- * aligned allocator is known the attribute is empty and sins_alloc is calloc. */
+ * A structure with n-sized arrays has a layout function that takes them from an arena:
+ * first with no memory (base NULL) to learn the size, then from a zeroed block of that size.
+ * The same function on a copy of the block gives the copy's pointers (sins_core.h's
+ * sins_stepper_clone), so a run is copied with one memcpy. */
 #ifndef SINS_MEMORY_H
 #define SINS_MEMORY_H
 
 #include <stddef.h>
 
-#if defined(__GNUC__) && (defined(__unix__) || defined(__APPLE__))
-#define SINS_ALIGNED __attribute__((aligned(64)))
-#define SINS_ALIGNMENT 64
-#else
-#define SINS_ALIGNED
-#define SINS_ALIGNMENT 0
-#endif
-
-/* size zeroed bytes on a SINS_ALIGNMENT boundary, or NULL; release with sins_release. */
+/* size zeroed bytes, or NULL; release with sins_release. */
 void *sins_alloc(size_t size);
 
 void sins_release(void *p);
+
+typedef struct {
+    unsigned char *base; /* NULL: only count */
+    size_t used;         /* bytes taken so far */
+} SinsArena;
+
+/* count doubles (or ints) from the arena, 8-byte aligned; NULL when the arena only counts. */
+double *sins_arena_doubles(SinsArena *arena, size_t count);
+int *sins_arena_ints(SinsArena *arena, size_t count);
 
 #endif

@@ -5,15 +5,15 @@
  * (i / 4 + 1, 0, 0, 0) (numpy increments its counter before each block). Uniform
  * u_i = ((w_i >> 11) + 1) * 2^-53 in (0, 1]. Normal pairs by Box-Muller on words
  * (2k, 2k + 1): r = sqrt(-2 log u_2k), theta = 2 pi u_2k+1, N_2k = r cos theta,
- * N_2k+1 = r sin theta (sins_kernels.h). Normals are reproducible up to last-bit
- * differences of our log/cos/sin against numpy's. */
+ * N_2k+1 = r sin theta, with libm's log, cos and sin, as philox.py with numpy's: normals are
+ * reproducible up to their last-bit differences. */
 #ifndef SINS_PHILOX_H
 #define SINS_PHILOX_H
 
 #include <stdint.h>
 
 /* One Philox4x64-10 block: out = philox(ctr, key) (Salmon et al. SC11, Random123
- * philox4x64_R(10); in sins_kernels.c, whose stream kernel makes the same blocks). */
+ * philox4x64_R(10)). */
 void sins_philox4x64_10(const uint64_t ctr[4], const uint64_t key[2], uint64_t out[4]);
 
 #define SINS_NORMAL_BUFFER 64 /* normals made at a time (16 Philox blocks) */

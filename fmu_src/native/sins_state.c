@@ -101,11 +101,10 @@ void sins_state_write(const SinsModel *m, unsigned char *buf)
     }
     if (m->has_run) {
         const SinsCovariance *c = &m->run.covariance;
-        double origin[SINS_MAX_STATES * SINS_MAX_STATES];
+        const double *origin = sins_covariance_origin(c);
         put_f64(buf + 448, sins_covariance_block_step(c));
         put_f64(buf + 456, c->last_step);
         put_u64(buf + 464, (uint64_t)c->offset);
-        sins_covariance_origin(c, origin);
         for (i = 0; i < n * n; ++i) {
             put_f64(buf + SINS_STATE_HEADER + 8 * (n + i), origin[i]);
         }
@@ -133,7 +132,9 @@ int sins_state_check(const unsigned char *buf, size_t size, char *msg, size_t ms
         return -1;
     }
     n = get_u32(buf + 28);
-    if (n > SINS_MAX_STATES || get_u32(buf + 20) != size_for(n) || size != size_for(n)) {
+    /* n (n + 1) <= (size - header) / 8 first: size_for(n) cannot overflow */
+    if ((size - SINS_STATE_HEADER) / 8u / ((size_t)n + 1u) < n ||
+        get_u32(buf + 20) != size_for(n) || size != size_for(n)) {
         return fail(msg, msg_size, "malformed state: size does not match its header");
     }
     if (get_u32(buf + 24) < 1 || get_u32(buf + 24) > 4) {
@@ -191,38 +192,47 @@ int sins_state_read(SinsModel *m, const unsigned char *buf, size_t size, char *m
             snprintf(msg, msg_size, "malformed state: invalid parameters (%s)", why);
             return -1;
         }
-        if (m->has_run && memcmp(&m->run.params, &next->params, sizeof next->params) == 0) {
-            next->run = m->run; /* same model: keep its discretisation cache */
-        } else {
-            sins_stepper_init(&next->run, &next->params);
+        /* same model: keep its discretisation cache */
+        const int same = m->has_run &&
+                         memcmp(&m->run.params, &next->params, sizeof next->params) == 0;
+        double *values; /* z, then the origin P0 */
+        if ((same ? sins_stepper_clone(&next->run, &m->run)
+                  : sins_stepper_init(&next->run, &next->params)) != 0) {
+            sins_release(next);
+            snprintf(msg, msg_size, "out of memory restoring the state");
+            return -2;
         }
         if ((uint32_t)next->run.sys.n != n) {
+            sins_stepper_release(&next->run);
             sins_release(next);
             return fail(msg, msg_size,
                         "state belongs to a model with different states (other parameters)");
         }
-        {
-            double z[SINS_MAX_STATES];
-            for (i = 0; i < n; ++i) {
-                z[i] = get_f64(buf + SINS_STATE_HEADER + 8 * i);
-            }
-            sins_stepper_set_states(&next->run, z);
+        values = malloc(((size_t)n + (size_t)n * n) * sizeof *values);
+        if (values == NULL) {
+            sins_stepper_release(&next->run);
+            sins_release(next);
+            snprintf(msg, msg_size, "out of memory restoring the state");
+            return -2;
         }
+        for (i = 0; i < n + n * n; ++i) {
+            values[i] = get_f64(buf + SINS_STATE_HEADER + 8 * i);
+        }
+        sins_stepper_set_states(&next->run, values);
         {
-            double origin[SINS_MAX_STATES * SINS_MAX_STATES];
             const double block_step = get_f64(buf + 448);
             const SinsDiscretisation *block = NULL;
-            for (i = 0; i < n * n; ++i) {
-                origin[i] = get_f64(buf + SINS_STATE_HEADER + 8 * (n + i));
-            }
             if (block_step > 0.0 &&
                 (block = sins_stepper_discretisation(&next->run, block_step)) == NULL) {
+                free(values);
+                sins_stepper_release(&next->run);
                 sins_release(next);
                 return fail(msg, msg_size, "state's step size cannot be discretised");
             }
-            sins_covariance_restore(&next->run.covariance, origin, (int)get_u64(buf + 464),
+            sins_covariance_restore(&next->run.covariance, values + n, (int)get_u64(buf + 464),
                                     get_f64(buf + 456), block);
         }
+        free(values);
         next->run.time = get_f64(buf + 376);
         next->run.steps = get_u64(buf + 384);
         sins_normals_seek(&next->run.normals, get_u64(buf + 392));
@@ -232,6 +242,7 @@ int sins_state_read(SinsModel *m, const unsigned char *buf, size_t size, char *m
         sins_stepper_set_external(&next->run, ext);
     }
     if (next->has_run) {
+        sins_stepper_release(&m->run); /* next->run has its own arena */
         memcpy(m, next, sizeof *m);
     } else {
         /* no run to copy: keep the (large) run buffer of m untouched */

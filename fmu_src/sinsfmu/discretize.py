@@ -143,20 +143,28 @@ def discretise(system: LinearSystem, step: float) -> Discretisation:
     return Discretisation(step=h, phi=phi, gamma=gamma, qd=qd, sqrt_qd=psd_sqrt(qd))
 
 
-def canonical_step(step: float, time: float = 0.0) -> float:
-    """``step`` [s] rounded to the digits that a master's arithmetic leaves trustworthy.
+STEP_TOLERANCE = 3e-9
+"""Relative distance within which a step size is taken as a decimal of fewer digits."""
+
+
+def canonical_step(step: float) -> float:
+    """``step`` [s] as it is discretised: the decimal of fewest significant digits (1 to 15)
+    within ``STEP_TOLERANCE * step`` of it.
 
     Masters compute a communication step as the difference of two communication points, so
-    one nominal step arrives as many floats: FMPy's ``(n+1)*0.01 - n*0.01`` is 0.01 give or
-    take a few ulp of the current ``time`` [s]. Rounded to as many significant digits as
-    that leaves sound (with a factor 16 to spare, between 6 and 15 digits), a nominal step
-    always gets one discretisation, and a decimal step such as 0.01 or 0.7 is discretised at
-    exactly its nominal value. Without this a long FMPy run discretises afresh every few
-    steps. A function of (step, time) only, so a restored run rounds as the original did.
+    one nominal step arrives as many floats: FMPy's ``(k+1)*0.01 - k*0.01`` is 0.01 give or
+    take a few ulp of the time ``k*0.01``, a relative error of about ``k`` ulp of 1, which
+    stays below the tolerance for some 4 million steps. So a nominal step gets one
+    discretisation, a decimal step such as 0.01 or 0.7 is discretised at exactly its
+    nominal value, and any step moves by less than 3e-9 of itself (1/3 s becomes
+    0.333333333 s). A function of the step size alone, so a restored run, a run in another
+    process and the native FMU (``sins_canonical_step``) round every step alike.
     """
-    jitter = 16.0 * 2.220446049250313e-16 * (1.0 + abs(time) / step)
-    digits = min(15, max(6, int(-math.log10(jitter))))
-    return float(f"{step:.{digits}g}")
+    for digits in range(1, 16):
+        rounded = float(f"{step:.{digits}g}")
+        if abs(rounded - step) <= STEP_TOLERANCE * step:
+            break
+    return rounded
 
 
 class DiscretisationCache:

@@ -45,7 +45,6 @@ CORE_SOURCES = (
     "sins_memory.c",
     "sins_linalg.c",
     "sins_expm.c",
-    "sins_kernels.c",
     "sins_philox.c",
     "sins_params.c",
     "sins_model.c",
@@ -63,8 +62,6 @@ HEADERS = (
     "sins_memory.h",
     "sins_linalg.h",
     "sins_expm.h",
-    "sins_kernels.h",
-    "sins_kernels_body.h",
     "sins_philox.h",
     "sins_params.h",
     "sins_model.h",
@@ -76,9 +73,9 @@ HEADERS = (
     "sins_instance.h",
 )
 FMI3_HEADERS = (*HEADERS, "fmi3_face.h")
-OPTIMISATION = ("-O3", "-fno-math-errno", "-ffp-contract=fast")
-"""-O3 vectorises the per-step kernels; sqrt needs no errno (its arguments are >= 0), and
-fused multiply-adds are allowed (the x86-64-v3/v4 versions of sins_kernels.c use them)."""
+OPTIMISATION = ("-O2", "-fno-math-errno")
+"""Plain optimisation for the baseline target; sqrt needs no errno (its arguments are >= 0),
+so it is one instruction."""
 CFLAGS = ("-std=c99", *OPTIMISATION, "-Wall", "-Wextra", "-Werror", "-fPIC", "-shared")
 HIDDEN = "-fvisibility=hidden"
 """Only the FMI functions (FMI2_Export) leave the shared library: no clash with other FMUs."""

@@ -227,7 +227,7 @@ class Stepper:
         All sizes with one :func:`~sinsfmu.discretize.canonical_step` share one
         discretisation of the cache; this map only saves the rounding on repeats.
         """
-        h = canonical_step(step_size, self.time)
+        h = canonical_step(step_size)
         if len(self._per_step) >= 16 * self.cache.capacity:
             self._per_step.clear()
         entry = self._per_step[step_size] = (self.cache.get(h), h)

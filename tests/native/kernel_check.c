@@ -1,21 +1,18 @@
-/* Checks of the native per-step kernels (sins_kernels.c), linked directly with the core
- * sources and built with the FMU's optimisation flags. Each command prints numbers, one
- * %.17g per line, for tests/test_native_kernels.py to compare:
- *   kernel_check isas                      the instruction sets this CPU runs (ids)
- *   kernel_check run ISA all|defaults N    outputs of a run of N steps (every 7th step):
+/* Checks of the native per-step code (the sample step, the block covariance, the normal
+ * stream), linked directly with the core sources and built with the FMU's optimisation
+ * flags. Each command prints numbers, one %.17g per line, for tests/test_native_kernels.py
+ * to compare:
+ *   kernel_check run all|defaults N        outputs of a run of N steps (every 7th step):
  *                                          0.01 s steps with 0.5 s and 0.37 s ones between
  *                                          (runs of 250 and 48 of them: blocks that end,
  *                                          and blocks and sigma chunks cut short)
- *   kernel_check normals ISA SEED POS N    N normals of the stream of SEED from POS
- *   kernel_check philox K0 K1 C0 C1 C2 C3  the four words of one Philox4x64-10 block
- *   kernel_check elementary M ...          log u, cos 2 pi u, sin 2 pi u for u = M 2^-53
- * ISA is 0 (baseline), 3 (x86-64-v3) or 4 (x86-64-v4); a set the CPU cannot run exits 2. */
+ *   kernel_check normals SEED POS N        N normals of the stream of SEED from POS
+ *   kernel_check philox K0 K1 C0 C1 C2 C3  the four words of one Philox4x64-10 block */
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
 
 #include "sins_core.h"
-#include "sins_kernels.h"
 #include "sins_philox.h"
 
 static SinsStepper stepper;
@@ -41,7 +38,9 @@ static int run(const char *config, long steps)
     if (strcmp(config, "all") == 0) {
         all_sources(&p);
     }
-    sins_stepper_init(&stepper, &p);
+    if (sins_stepper_init(&stepper, &p) != 0) {
+        return 1;
+    }
     for (k = 0; k < steps; ++k) {
         /* blocks of repeated steps, broken by other sizes (one-off steps, new blocks) */
         const double h = k % 300 == 299 ? 0.5 : k % 300 == 250 ? 0.37 : 0.01;
@@ -61,31 +60,20 @@ static int run(const char *config, long steps)
 int main(int argc, char **argv)
 {
     int i;
-    if (argc >= 2 && strcmp(argv[1], "isas") == 0) {
-        const int isas[3] = {SINS_ISA_BASELINE, SINS_ISA_X86_64_V3, SINS_ISA_X86_64_V4};
-        for (i = 0; i < 3; ++i) {
-            if (sins_kernel_force_isa(isas[i]) == 0) {
-                printf("%d\n", isas[i]);
-            }
-        }
-        return 0;
+    if (argc == 4 && strcmp(argv[1], "run") == 0) {
+        const int rc = run(argv[2], atol(argv[3]));
+        sins_stepper_release(&stepper);
+        return rc;
     }
-    if (argc == 5 && strcmp(argv[1], "run") == 0) {
-        if (sins_kernel_force_isa(atoi(argv[2])) != 0) {
-            return 2;
-        }
-        return run(argv[3], atol(argv[4]));
-    }
-    if (argc == 6 && strcmp(argv[1], "normals") == 0) {
+    if (argc == 5 && strcmp(argv[1], "normals") == 0) {
         SinsNormalStream s;
-        unsigned count = (unsigned)strtoul(argv[5], NULL, 10);
+        unsigned count = (unsigned)strtoul(argv[4], NULL, 10);
         double *out = malloc(count * sizeof *out);
-        if (out == NULL || sins_kernel_force_isa(atoi(argv[2])) != 0) {
-            free(out);
+        if (out == NULL) {
             return 2;
         }
-        sins_normals_init(&s, strtoull(argv[3], NULL, 10));
-        sins_normals_seek(&s, strtoull(argv[4], NULL, 10));
+        sins_normals_init(&s, strtoull(argv[2], NULL, 10));
+        sins_normals_seek(&s, strtoull(argv[3], NULL, 10));
         sins_normals_take(&s, out, count);
         for (i = 0; i < (int)count; ++i) {
             printf("%.17g\n", out[i]);
@@ -102,15 +90,6 @@ int main(int argc, char **argv)
         sins_philox4x64_10(ctr, key, word);
         for (i = 0; i < 4; ++i) {
             printf("%llu\n", (unsigned long long)word[i]);
-        }
-        return 0;
-    }
-    if (argc >= 2 && strcmp(argv[1], "elementary") == 0) {
-        for (i = 2; i < argc; ++i) {
-            const uint64_t m = strtoull(argv[i], NULL, 10);
-            double c, s;
-            sins_kernel_sincos_turns_u53(m, &c, &s);
-            printf("%.17g\n%.17g\n%.17g\n", sins_kernel_log_u53(m), c, s);
         }
         return 0;
     }
