@@ -73,9 +73,10 @@ HEADERS = (
     "sins_instance.h",
 )
 FMI3_HEADERS = (*HEADERS, "fmi3_face.h")
-OPTIMISATION = ("-O2", "-fno-math-errno")
-"""Plain optimisation for the baseline target; sqrt needs no errno (its arguments are >= 0),
-so it is one instruction."""
+OPTIMISATION = ("-O3", "-fno-math-errno")
+"""For the compiler's baseline target. -O3 vectorises the block covariance's loops (a doStep
+through a C host, benchmarks/bench_dostep.py: 2.1 us against 2.5 with -O2); sqrt needs no
+errno (its arguments are >= 0), so it is one instruction."""
 CFLAGS = ("-std=c99", *OPTIMISATION, "-Wall", "-Wextra", "-Werror", "-fPIC", "-shared")
 HIDDEN = "-fvisibility=hidden"
 """Only the FMI functions (FMI2_Export) leave the shared library: no clash with other FMUs."""
