@@ -41,10 +41,16 @@ def _mm(a: list[list[Decimal]], b: list[list[Decimal]]) -> list[list[Decimal]]:
 
 
 def _expm_reference(a: np.ndarray, digits: int = 50) -> np.ndarray:
+    """exp(a) of the float64 matrix ``a`` to about ``digits`` significant digits, rounded
+    to float64 (see :func:`_expm_decimal`)."""
+    return np.array([[float(x) for x in row] for row in _expm_decimal(a, digits)])
+
+
+def _expm_decimal(a: np.ndarray, digits: int = 50) -> list[list[Decimal]]:
     """exp(a) of the float64 matrix ``a`` to about ``digits`` significant digits.
 
     Taylor series of ``a / 2**s`` (1-norm <= 1/64) summed in ``decimal``
-    arithmetic, then ``s`` squarings; the result is rounded to float64.
+    arithmetic, then ``s`` squarings.
     """
     n = a.shape[0]
     with decimal.localcontext() as ctx:
@@ -71,7 +77,7 @@ def _expm_reference(a: np.ndarray, digits: int = 50) -> np.ndarray:
                 break
         for _ in range(s):
             result = _mm(result, result)
-        return np.array([[float(x) for x in row] for row in result])
+        return result
 
 
 def _rel(x: np.ndarray, ref: np.ndarray) -> float:
@@ -243,11 +249,13 @@ def test_nilpotent_jordan_block(n: int, t: float) -> None:
     for i in range(n):
         for j in range(i, n):
             exact[i, j] = t ** (j - i) / math.factorial(j - i)
-    ours = _check_against_oracles(a)
-    assert _rel(ours, exact) <= TOL
+    # ||a||_1 = t: above 1e2 the conditioning floor eps ||a|| exceeds 1e-13
+    tol = _tol(a)
+    ours = _check_against_oracles(a, tol=tol)
+    assert _rel(ours, exact) <= tol
     # Entrywise relative for entries >= 1e-3 max|exp|; the smaller ones (down
     # to t**11 / 11! ~ 1e-41) to eps on the scale of the matrix.
-    assert _elementwise_rel(ours, exact, floor=1e-3) <= TOL
+    assert _elementwise_rel(ours, exact, floor=1e-3) <= tol
     assert np.all(np.tril(ours, -1) == 0.0)
 
 
@@ -340,21 +348,31 @@ def test_schuler_model(h: float) -> None:
 def test_van_loan_block(h: float, q_diag: np.ndarray) -> None:
     a = _van_loan(h, q_diag)
     # With Qc = I the phi and v states are tied by Qc and balancing leaves
-    # ||a||_1 = 2.4e3 at h = 600 s: 9 squarings, 2.0e-12 measured in M12
-    # (scipy: 3.8e-11), inside the eps ||a|| floor. Realistic (scaled) Qc: ~1e-14.
+    # ||a||_1 = 2.4e3 at h = 600 s, where the conditioning floor eps ||a|| is 5e-13.
     tol = _tol(a, factor=4.0)
     ours = _check_against_oracles(a, tol=tol)
-    ref = _expm_reference(a)
+    exact = _expm_decimal(a)
+    ref = np.array([[float(x) for x in row] for row in exact])
     # Each block to the same relative accuracy: M22 = Phi^T, M12 -> Qd.
-    assert _rel(ours[9:, 9:], ref[9:, 9:]) <= TOL
+    assert _rel(ours[9:, 9:], ref[9:, 9:]) <= tol
     assert _rel(ours[:9, 9:], ref[:9, 9:]) <= tol
     assert np.all(ours[9:, :9] == 0.0)
-    assert _elementwise_rel(ours[9:, 9:], _schuler_phi(h).T) <= TOL
-    phi = ours[9:, 9:].T
-    qd = phi @ ours[:9, 9:]
-    qd_ref = ref[9:, 9:].T @ ref[:9, 9:]
-    assert _rel(qd, qd_ref) <= tol
-    assert _rel(0.5 * (qd + qd.T), qd) <= tol
+    assert _elementwise_rel(ours[9:, 9:], _schuler_phi(h).T) <= tol
+    phi, m12 = ours[9:, 9:].T, ours[:9, 9:]
+    qd = phi @ m12
+    # The oracle Qd = Phi M12 in decimal, rounded once. (With Higham's 2005 scaling,
+    # 9 squarings at 600 s, ours was the side that was off: 6.9e-12 of ||Qd|| against
+    # the bound 5.8e-12, while the product's own rounding is ~1e-15 here; now 2.7e-13.)
+    with decimal.localcontext() as ctx:
+        ctx.prec = 50
+        phi_exact = [list(col) for col in zip(*[row[9:] for row in exact[9:]], strict=True)]
+        qd_exact = _mm(phi_exact, [row[9:] for row in exact[:9]])
+    qd_ref = np.array([[float(x) for x in row] for row in qd_exact])
+    # Qd's relative error: Phi's and M12's (tol each), amplified by the cancellation,
+    # kappa = || |Phi| |M12| || / ||Qd||, plus the product's rounding (9 terms).
+    kappa = float(np.linalg.norm(np.abs(phi) @ np.abs(m12)) / np.linalg.norm(qd_ref))
+    assert _rel(qd, qd_ref) <= (2.0 * tol + 9.0 * EPS) * kappa
+    assert _rel(0.5 * (qd + qd.T), qd) <= (2.0 * tol + 9.0 * EPS) * kappa
 
 
 @pytest.mark.parametrize(

@@ -134,7 +134,7 @@ int sins_discretise_model(int n, const double *F, const double *B, const double 
             aug[i * na + n + k] = B[i * m + k] * h;
         }
     }
-    if (sins_balanced_expm((size_t)na, aug, exp_aug) != 0) {
+    if (sins_expm((size_t)na, aug, exp_aug) != 0) {
         goto done;
     }
     for (i = 0; i < n; ++i) {
@@ -158,7 +158,7 @@ int sins_discretise_model(int n, const double *F, const double *B, const double 
                 vl[(n + i) * nv + n + j] = F[j * n + i] * h;
             }
         }
-        if (sins_balanced_expm((size_t)nv, vl, exp_vl) != 0) {
+        if (sins_expm((size_t)nv, vl, exp_vl) != 0) {
             goto done;
         }
         /* qd = (Phi @ M12) * qc_scale, then symmetrised */
@@ -176,6 +176,14 @@ int sins_discretise_model(int n, const double *F, const double *B, const double 
                 const double avg = 0.5 * (out->qd[i * n + j] + out->qd[j * n + i]);
                 out->qd[i * n + j] = avg;
                 out->qd[j * n + i] = avg;
+            }
+        }
+        for (i = 0; i < n; ++i) { /* a state with no variance has no covariance (PSD) */
+            if (out->qd[i * n + i] == 0.0) {
+                for (j = 0; j < n; ++j) {
+                    out->qd[i * n + j] = 0.0;
+                    out->qd[j * n + i] = 0.0;
+                }
             }
         }
     } else {

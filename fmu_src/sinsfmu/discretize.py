@@ -27,45 +27,6 @@ PIVOT_TOLERANCE = 1e-12
 """Relative Cholesky pivot below which a direction of Qd is treated as noise-free."""
 
 
-def balance(a: np.ndarray, max_sweeps: int = 100) -> tuple[np.ndarray, np.ndarray]:
-    """Diagonal similarity ``b = D^-1 a D`` with power-of-2 entries of D (Parlett-Reinsch).
-
-    The model's matrices mix g*h ~ 1e2 with h/R ~ 1e-6: unbalanced, the Pade error, which is
-    relative to the norm, would swamp their small entries. Power-of-2 scaling is exact in
-    floating point, so ``expm(a) = D expm(b) D^-1`` loses nothing. Returns (d, b).
-    """
-    b = np.array(a, dtype=float)
-    n = b.shape[0]
-    d = np.ones(n)
-    for _ in range(max_sweeps):
-        converged = True
-        for i in range(n):
-            col = float(np.sum(np.abs(b[:, i]))) - abs(b[i, i])
-            row = float(np.sum(np.abs(b[i, :]))) - abs(b[i, i])
-            if col == 0.0 or row == 0.0:
-                continue
-            total = col + row
-            f = 1.0
-            while col < row / 2.0:
-                col, row, f = col * 2.0, row / 2.0, f * 2.0
-            while col >= row * 2.0:
-                col, row, f = col / 2.0, row * 2.0, f / 2.0
-            if col + row < 0.95 * total:
-                converged = False
-                d[i] *= f
-                b[:, i] *= f
-                b[i, :] /= f
-        if converged:
-            break
-    return d, b
-
-
-def balanced_expm(a: np.ndarray) -> np.ndarray:
-    """``expm(a)`` computed on the balanced matrix (see :func:`balance`)."""
-    d, b = balance(a)
-    return expm(b) * d[:, None] / d[None, :]
-
-
 @dataclass(frozen=True)
 class Discretisation:
     """The exact discrete model for one step ``h`` [s]: z+ = Phi z + Gamma u + S n."""
@@ -122,7 +83,7 @@ def discretise(system: LinearSystem, step: float) -> Discretisation:
     augmented = np.zeros((n + m, n + m))
     augmented[:n, :n] = system.F * h
     augmented[:n, n:] = system.B * h
-    exp_aug = balanced_expm(augmented)
+    exp_aug = expm(augmented)
     phi = exp_aug[:n, :n].copy()
     gamma = exp_aug[:n, n:].copy()
 
@@ -135,9 +96,13 @@ def discretise(system: LinearSystem, step: float) -> Discretisation:
         van_loan[:n, :n] = -system.F * h
         van_loan[:n, n:] = (qc / qc_scale) * h
         van_loan[n:, n:] = system.F.T * h
-        exp_vl = balanced_expm(van_loan)
+        exp_vl = expm(van_loan)
         qd = phi @ exp_vl[:n, n:] * qc_scale
         qd = 0.5 * (qd + qd.T)
+        # a state with no variance has no covariance (Qd is PSD): exactly, not ~1e-20
+        free = np.diag(qd) == 0.0
+        qd[free, :] = 0.0
+        qd[:, free] = 0.0
     else:
         qd = np.zeros((n, n))
     return Discretisation(step=h, phi=phi, gamma=gamma, qd=qd, sqrt_qd=psd_sqrt(qd))

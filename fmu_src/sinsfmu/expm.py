@@ -14,6 +14,8 @@ exponential revisited", SIAM J. Matrix Anal. Appl. 26(4), 2005, pp. 1179-1193:
 0. (Optional, on by default) balance: ``B = D^-1 A D`` with ``D`` a diagonal
    of powers of two (Parlett-Reinsch, as LAPACK ``dgebal`` with job 'S'); ``B``
    replaces ``A`` only if ``||B||_1 < ||A||_1``, and ``exp(A) = D exp(B) D^-1``.
+   This is the only balancing of the discretisation (``discretize.py`` and the
+   native ``sins_expm.c`` call this algorithm directly).
 1. Compute ``nrm = ||A||_1``.
 2. For ``m`` in 3, 5, 7, 9: if ``nrm <= theta_m`` return ``r_m(A)``, the
    ``[m/m]`` Pade approximant, obtained by solving ``(V - U) X = (V + U)``.
