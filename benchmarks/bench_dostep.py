@@ -30,17 +30,10 @@ import zipfile
 from io import BytesIO
 from pathlib import Path
 
+from bench_native import ALL_SOURCES  # the same every-source parameters
+
 HERE = Path(__file__).resolve().parent
 ROOT = HERE.parent
-ALL_SOURCES = {
-    "mode": 2,
-    "gyro.turn_on_bias_sigma": 2e-5,
-    "gyro.markov_bias_sigma": 1e-5,
-    "gyro.rate_random_walk": 1e-6,
-    "accel.turn_on_bias_sigma": 1e-3,
-    "accel.markov_bias_sigma": 5e-4,
-    "accel.random_walk": 1e-5,
-}
 STEP = 0.01
 
 

@@ -6,8 +6,8 @@
  * A_j = Phi^j and Q_j = sum_{i<j} Phi^i Qd Phi^iT (exact algebra). The outputs need only
  * the variances of the navigation errors, so a block of SINS_BLOCK steps needs, per row r
  * and step j, the quadratic form a P0 a^T of the row a = A_j[r]: computed for a chunk of
- * SINS_SIGMA_CHUNK steps at once as the block reaches it, over the rows of P0 with an off-diagonal entry in full and over the diagonal alone for
- * the others (the sensor states are mutually uncorrelated, so most of P0 is zero). The
+ * SINS_SIGMA_CHUNK steps at once as the block reaches it, over the rows of P0 with an
+ * off-diagonal entry in full and over the diagonal alone for the others (the sensor states are mutually uncorrelated, so most of P0 is zero). The
  * block's rows of A_j and diagonals of Q_j are computed once per step size from those rows
  * alone, and A, Q of the whole block by doubling. States that the rows
  * cannot tell apart share one coordinate: two states whose columns of Phi are equal outside
@@ -29,8 +29,8 @@
 
 #define SINS_BLOCK 128       /* steps per covariance block */
 #define SINS_SIGMA_CHUNK 64  /* steps whose 1-sigmas are computed at once */
-/* Step sizes whose block operators are kept (about 250 kB each for 27 states, 9 n^2 kB in
- * general): a master that rotates through more repeated step sizes rebuilds them, about
+/* Step sizes whose block operators are kept (about 300 kB each for 27 states, mostly the
+ * 9 n kB of block rows): a master that rotates through more repeated step sizes rebuilds them, about
  * 0.2 ms each. */
 #define SINS_BLOCK_CACHE 4
 
