@@ -397,7 +397,7 @@ def test_get_set_state_restores_the_run_exactly(native_fmi2_path: Path) -> None:
     assert bytes(blob[:16]) == b"SinsErrorsNative"
     assert int.from_bytes(bytes(blob[16:20]), "little") == 3  # layout version
     offset = int.from_bytes(bytes(blob[464:472]), "little")
-    assert 0 < offset < 128  # inside a block (SINS_BLOCK, sins_kernels.h)
+    assert 0 < offset < 128  # inside a block (SINS_BLOCK, sins_covariance.h)
 
 
 @pytest.mark.parametrize(
