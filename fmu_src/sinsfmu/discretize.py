@@ -27,45 +27,6 @@ PIVOT_TOLERANCE = 1e-12
 """Relative Cholesky pivot below which a direction of Qd is treated as noise-free."""
 
 
-def balance(a: np.ndarray, max_sweeps: int = 100) -> tuple[np.ndarray, np.ndarray]:
-    """Diagonal similarity ``b = D^-1 a D`` with power-of-2 entries of D (Parlett-Reinsch).
-
-    The model's matrices mix g*h ~ 1e2 with h/R ~ 1e-6: unbalanced, the Pade error, which is
-    relative to the norm, would swamp their small entries. Power-of-2 scaling is exact in
-    floating point, so ``expm(a) = D expm(b) D^-1`` loses nothing. Returns (d, b).
-    """
-    b = np.array(a, dtype=float)
-    n = b.shape[0]
-    d = np.ones(n)
-    for _ in range(max_sweeps):
-        converged = True
-        for i in range(n):
-            col = float(np.sum(np.abs(b[:, i]))) - abs(b[i, i])
-            row = float(np.sum(np.abs(b[i, :]))) - abs(b[i, i])
-            if col == 0.0 or row == 0.0:
-                continue
-            total = col + row
-            f = 1.0
-            while col < row / 2.0:
-                col, row, f = col * 2.0, row / 2.0, f * 2.0
-            while col >= row * 2.0:
-                col, row, f = col / 2.0, row * 2.0, f / 2.0
-            if col + row < 0.95 * total:
-                converged = False
-                d[i] *= f
-                b[:, i] *= f
-                b[i, :] /= f
-        if converged:
-            break
-    return d, b
-
-
-def balanced_expm(a: np.ndarray) -> np.ndarray:
-    """``expm(a)`` computed on the balanced matrix (see :func:`balance`)."""
-    d, b = balance(a)
-    return expm(b) * d[:, None] / d[None, :]
-
-
 @dataclass(frozen=True)
 class Discretisation:
     """The exact discrete model for one step ``h`` [s]: z+ = Phi z + Gamma u + S n."""
@@ -122,7 +83,7 @@ def discretise(system: LinearSystem, step: float) -> Discretisation:
     augmented = np.zeros((n + m, n + m))
     augmented[:n, :n] = system.F * h
     augmented[:n, n:] = system.B * h
-    exp_aug = balanced_expm(augmented)
+    exp_aug = expm(augmented)
     phi = exp_aug[:n, :n].copy()
     gamma = exp_aug[:n, n:].copy()
 
@@ -135,28 +96,40 @@ def discretise(system: LinearSystem, step: float) -> Discretisation:
         van_loan[:n, :n] = -system.F * h
         van_loan[:n, n:] = (qc / qc_scale) * h
         van_loan[n:, n:] = system.F.T * h
-        exp_vl = balanced_expm(van_loan)
+        exp_vl = expm(van_loan)
         qd = phi @ exp_vl[:n, n:] * qc_scale
         qd = 0.5 * (qd + qd.T)
+        # a state with no variance has no covariance (Qd is PSD): exactly, not ~1e-20
+        free = np.diag(qd) == 0.0
+        qd[free, :] = 0.0
+        qd[:, free] = 0.0
     else:
         qd = np.zeros((n, n))
     return Discretisation(step=h, phi=phi, gamma=gamma, qd=qd, sqrt_qd=psd_sqrt(qd))
 
 
-def canonical_step(step: float, time: float = 0.0) -> float:
-    """``step`` [s] rounded to the digits that a master's arithmetic leaves trustworthy.
+STEP_TOLERANCE = 3e-9
+"""Relative distance within which a step size is taken as a decimal of fewer digits."""
+
+
+def canonical_step(step: float) -> float:
+    """``step`` [s] as it is discretised: the decimal of fewest significant digits (1 to 15)
+    within ``STEP_TOLERANCE * step`` of it.
 
     Masters compute a communication step as the difference of two communication points, so
-    one nominal step arrives as many floats: FMPy's ``(n+1)*0.01 - n*0.01`` is 0.01 give or
-    take a few ulp of the current ``time`` [s]. Rounded to as many significant digits as
-    that leaves sound (with a factor 16 to spare, between 6 and 15 digits), a nominal step
-    always gets one discretisation, and a decimal step such as 0.01 or 0.7 is discretised at
-    exactly its nominal value. Without this a long FMPy run discretises afresh every few
-    steps. A function of (step, time) only, so a restored run rounds as the original did.
+    one nominal step arrives as many floats: FMPy's ``(k+1)*0.01 - k*0.01`` is 0.01 give or
+    take a few ulp of the time ``k*0.01``, a relative error of about ``k`` ulp of 1, which
+    stays below the tolerance for some 4 million steps. So a nominal step gets one
+    discretisation, a decimal step such as 0.01 or 0.7 is discretised at exactly its
+    nominal value, and any step moves by less than 3e-9 of itself (1/3 s becomes
+    0.333333333 s). A function of the step size alone, so a restored run, a run in another
+    process and the native FMU (``sins_canonical_step``) round every step alike.
     """
-    jitter = 16.0 * 2.220446049250313e-16 * (1.0 + abs(time) / step)
-    digits = min(15, max(6, int(-math.log10(jitter))))
-    return float(f"{step:.{digits}g}")
+    for digits in range(1, 16):
+        rounded = float(f"{step:.{digits}g}")
+        if abs(rounded - step) <= STEP_TOLERANCE * step:
+            break
+    return rounded
 
 
 class DiscretisationCache:
