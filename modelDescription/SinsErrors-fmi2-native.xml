@@ -1,5 +1,5 @@
 <?xml version="1.0" encoding="UTF-8"?>
-<fmiModelDescription fmiVersion="2.0" modelName="SinsErrors" guid="{5f3b1c62-8a7e-4d51-9c1e-2b7f0d9a4e11}" description="Strapdown INS error dynamics (Schuler loop after Matveev, Tula State University; Earth rate; vertical channel): attitude, velocity and position errors from gyro and accelerometer noise and biases, with their predicted 1-sigma envelopes" author="SinsErrors developers" version="0.1.0" license="MIT" generationTool="sinsfmu 0.1.0 (native C99)" generationDateAndTime="2026-12-15T02:43:24Z" variableNamingConvention="structured" numberOfEventIndicators="0">
+<fmiModelDescription fmiVersion="2.0" modelName="SinsErrors" guid="{5f3b1c62-8a7e-4d51-9c1e-2b7f0d9a4e11}" description="Strapdown INS error dynamics (Schuler loop after Matveev, Tula State University; Earth rate; vertical channel): attitude, velocity and position errors from gyro and accelerometer noise and biases, with their predicted 1-sigma envelopes" author="SinsErrors developers" version="0.1.0" license="MIT" generationTool="sinsfmu 0.1.0 (native C99)" generationDateAndTime="2026-12-17T16:56:24Z" variableNamingConvention="structured" numberOfEventIndicators="0">
   <CoSimulation modelIdentifier="SinsErrors" needsExecutionTool="false" canHandleVariableCommunicationStepSize="true" canInterpolateInputs="false" canBeInstantiatedOnlyOncePerProcess="false" canGetAndSetFMUstate="true" canSerializeFMUstate="true" canNotUseMemoryManagementFunctions="true">
     <SourceFiles>
       <File name="sins_memory.c"/>
@@ -7,6 +7,7 @@
       <File name="sins_expm.c"/>
       <File name="sins_kernels.c"/>
       <File name="sins_philox.c"/>
+      <File name="sins_interface.c"/>
       <File name="sins_params.c"/>
       <File name="sins_model.c"/>
       <File name="sins_discretize.c"/>
@@ -74,88 +75,88 @@
       <Integer min="1" max="2" start="1"/>
     </ScalarVariable>
     <ScalarVariable name="gyro.arw" valueReference="1" description="Gyro angle random walk, white rate noise density [rad/s0.5]" causality="parameter" variability="fixed">
-      <Real unit="rad/s0.5" displayUnit="deg/h0.5" min="0.0" start="0.0008727"/>
+      <Real unit="rad/s0.5" displayUnit="deg/h0.5" min="0.0" max="0.1" start="0.0008727"/>
     </ScalarVariable>
     <ScalarVariable name="gyro.turn_on_bias_sigma" valueReference="2" description="Gyro turn-on bias 1-sigma, random constant per run [rad/s]" causality="parameter" variability="fixed">
-      <Real unit="rad/s" displayUnit="deg/h" min="0.0" start="0.0"/>
+      <Real unit="rad/s" displayUnit="deg/h" min="0.0" max="1.0" start="0.0"/>
     </ScalarVariable>
     <ScalarVariable name="gyro.markov_bias_sigma" valueReference="3" description="Gyro Gauss-Markov bias steady-state 1-sigma [rad/s]" causality="parameter" variability="fixed">
-      <Real unit="rad/s" displayUnit="deg/h" min="0.0" start="0.0"/>
+      <Real unit="rad/s" displayUnit="deg/h" min="0.0" max="1.0" start="0.0"/>
     </ScalarVariable>
     <ScalarVariable name="gyro.markov_bias_time" valueReference="4" description="Gyro Gauss-Markov bias correlation time, &gt; 0 [s]" causality="parameter" variability="fixed">
-      <Real unit="s" start="100.0"/>
+      <Real unit="s" min="1.0" max="1000000000.0" start="100.0"/>
     </ScalarVariable>
     <ScalarVariable name="gyro.rate_random_walk" valueReference="5" description="Gyro rate random walk density [rad/s1.5]" causality="parameter" variability="fixed">
-      <Real unit="rad/s1.5" displayUnit="deg/h1.5" min="0.0" start="0.0"/>
+      <Real unit="rad/s1.5" displayUnit="deg/h1.5" min="0.0" max="0.01" start="0.0"/>
     </ScalarVariable>
     <ScalarVariable name="gyro.bias.x" valueReference="6" description="Gyro known constant bias, axis x (north) [rad/s]" causality="parameter" variability="fixed">
-      <Real unit="rad/s" displayUnit="deg/h" start="0.0"/>
+      <Real unit="rad/s" displayUnit="deg/h" min="-1.0" max="1.0" start="0.0"/>
     </ScalarVariable>
     <ScalarVariable name="gyro.bias.y" valueReference="7" description="Gyro known constant bias, axis y (east) [rad/s]" causality="parameter" variability="fixed">
-      <Real unit="rad/s" displayUnit="deg/h" start="0.0"/>
+      <Real unit="rad/s" displayUnit="deg/h" min="-1.0" max="1.0" start="0.0"/>
     </ScalarVariable>
     <ScalarVariable name="gyro.bias.z" valueReference="8" description="Gyro known constant bias, axis z (down) [rad/s]" causality="parameter" variability="fixed">
-      <Real unit="rad/s" displayUnit="deg/h" start="0.0"/>
+      <Real unit="rad/s" displayUnit="deg/h" min="-1.0" max="1.0" start="0.0"/>
     </ScalarVariable>
     <ScalarVariable name="accel.vrw" valueReference="9" description="Accelerometer velocity random walk, white noise density [m/s1.5]" causality="parameter" variability="fixed">
-      <Real unit="m/s1.5" displayUnit="m/s/h0.5" min="0.0" start="0.0011"/>
+      <Real unit="m/s1.5" displayUnit="m/s/h0.5" min="0.0" max="1.0" start="0.0011"/>
     </ScalarVariable>
     <ScalarVariable name="accel.turn_on_bias_sigma" valueReference="10" description="Accelerometer turn-on bias 1-sigma, random constant per run [m/s2]" causality="parameter" variability="fixed">
-      <Real unit="m/s2" displayUnit="ug" min="0.0" start="0.0"/>
+      <Real unit="m/s2" displayUnit="ug" min="0.0" max="10.0" start="0.0"/>
     </ScalarVariable>
     <ScalarVariable name="accel.markov_bias_sigma" valueReference="11" description="Accelerometer Gauss-Markov bias steady-state 1-sigma [m/s2]" causality="parameter" variability="fixed">
-      <Real unit="m/s2" displayUnit="ug" min="0.0" start="0.0"/>
+      <Real unit="m/s2" displayUnit="ug" min="0.0" max="10.0" start="0.0"/>
     </ScalarVariable>
     <ScalarVariable name="accel.markov_bias_time" valueReference="12" description="Accelerometer Gauss-Markov bias correlation time, &gt; 0 [s]" causality="parameter" variability="fixed">
-      <Real unit="s" start="100.0"/>
+      <Real unit="s" min="1.0" max="1000000000.0" start="100.0"/>
     </ScalarVariable>
     <ScalarVariable name="accel.random_walk" valueReference="13" description="Accelerometer bias random walk density [m/s2.5]" causality="parameter" variability="fixed">
-      <Real unit="m/s2.5" displayUnit="ug/h0.5" min="0.0" start="0.0"/>
+      <Real unit="m/s2.5" displayUnit="ug/h0.5" min="0.0" max="0.1" start="0.0"/>
     </ScalarVariable>
     <ScalarVariable name="accel.bias.x" valueReference="14" description="Accelerometer known constant bias, axis x (north) [m/s2]" causality="parameter" variability="fixed">
-      <Real unit="m/s2" displayUnit="ug" start="0.0"/>
+      <Real unit="m/s2" displayUnit="ug" min="-10.0" max="10.0" start="0.0"/>
     </ScalarVariable>
     <ScalarVariable name="accel.bias.y" valueReference="15" description="Accelerometer known constant bias, axis y (east) [m/s2]" causality="parameter" variability="fixed">
-      <Real unit="m/s2" displayUnit="ug" start="0.0"/>
+      <Real unit="m/s2" displayUnit="ug" min="-10.0" max="10.0" start="0.0"/>
     </ScalarVariable>
     <ScalarVariable name="accel.bias.z" valueReference="16" description="Accelerometer known constant bias, axis z (down) [m/s2]" causality="parameter" variability="fixed">
-      <Real unit="m/s2" displayUnit="ug" start="0.0"/>
+      <Real unit="m/s2" displayUnit="ug" min="-10.0" max="10.0" start="0.0"/>
     </ScalarVariable>
     <ScalarVariable name="init.attitude_error.north" valueReference="17" description="Initial attitude error phi, north [rad]" causality="parameter" variability="fixed">
-      <Real unit="rad" displayUnit="deg" start="0.0"/>
+      <Real unit="rad" displayUnit="deg" min="-1.0" max="1.0" start="0.0"/>
     </ScalarVariable>
     <ScalarVariable name="init.attitude_error.east" valueReference="18" description="Initial attitude error phi, east [rad]" causality="parameter" variability="fixed">
-      <Real unit="rad" displayUnit="deg" start="0.0"/>
+      <Real unit="rad" displayUnit="deg" min="-1.0" max="1.0" start="0.0"/>
     </ScalarVariable>
     <ScalarVariable name="init.attitude_error.down" valueReference="19" description="Initial attitude error phi, down [rad]" causality="parameter" variability="fixed">
-      <Real unit="rad" displayUnit="deg" start="0.0"/>
+      <Real unit="rad" displayUnit="deg" min="-1.0" max="1.0" start="0.0"/>
     </ScalarVariable>
     <ScalarVariable name="init.velocity_error.north" valueReference="20" description="Initial velocity error, north [m/s]" causality="parameter" variability="fixed">
-      <Real unit="m/s" start="0.0"/>
+      <Real unit="m/s" min="-10000.0" max="10000.0" start="0.0"/>
     </ScalarVariable>
     <ScalarVariable name="init.velocity_error.east" valueReference="21" description="Initial velocity error, east [m/s]" causality="parameter" variability="fixed">
-      <Real unit="m/s" start="0.0"/>
+      <Real unit="m/s" min="-10000.0" max="10000.0" start="0.0"/>
     </ScalarVariable>
     <ScalarVariable name="init.velocity_error.down" valueReference="22" description="Initial velocity error, down [m/s]" causality="parameter" variability="fixed">
-      <Real unit="m/s" start="0.0"/>
+      <Real unit="m/s" min="-10000.0" max="10000.0" start="0.0"/>
     </ScalarVariable>
     <ScalarVariable name="init.position_error.north" valueReference="23" description="Initial position error, north [m]" causality="parameter" variability="fixed">
-      <Real unit="m" start="0.0"/>
+      <Real unit="m" min="-10000000.0" max="10000000.0" start="0.0"/>
     </ScalarVariable>
     <ScalarVariable name="init.position_error.east" valueReference="24" description="Initial position error, east [m]" causality="parameter" variability="fixed">
-      <Real unit="m" start="0.0"/>
+      <Real unit="m" min="-10000000.0" max="10000000.0" start="0.0"/>
     </ScalarVariable>
     <ScalarVariable name="init.position_error.down" valueReference="25" description="Initial position error, down [m]" causality="parameter" variability="fixed">
-      <Real unit="m" start="0.0"/>
+      <Real unit="m" min="-10000000.0" max="10000000.0" start="0.0"/>
     </ScalarVariable>
     <ScalarVariable name="earth.g" valueReference="26" description="Gravity magnitude, &gt; 0 [m/s2]" causality="parameter" variability="fixed">
-      <Real unit="m/s2" start="9.81"/>
+      <Real unit="m/s2" min="0.1" max="100.0" start="9.81"/>
     </ScalarVariable>
     <ScalarVariable name="earth.radius" valueReference="27" description="Earth radius, &gt; 0 [m]" causality="parameter" variability="fixed">
-      <Real unit="m" displayUnit="km" start="6371000.0"/>
+      <Real unit="m" displayUnit="km" min="100000.0" max="100000000.0" start="6371000.0"/>
     </ScalarVariable>
     <ScalarVariable name="earth.rate" valueReference="28" description="Earth rotation rate [rad/s]" causality="parameter" variability="fixed">
-      <Real unit="rad/s" displayUnit="deg/h" min="0.0" start="7.292115e-05"/>
+      <Real unit="rad/s" displayUnit="deg/h" min="0.0" max="0.001" start="7.292115e-05"/>
     </ScalarVariable>
     <ScalarVariable name="latitude" valueReference="29" description="Latitude, |latitude| &lt; 90 deg in earth_rate mode [rad]" causality="parameter" variability="fixed">
       <Real unit="rad" displayUnit="deg" min="-1.5707963267948966" max="1.5707963267948966" start="0.9599"/>
@@ -334,12 +335,12 @@
       <Unknown index="55" dependencies="24"/>
       <Unknown index="56" dependencies="25"/>
       <Unknown index="57" dependencies="26 31"/>
-      <Unknown index="58" dependencies="3 4 7 32 33 34 37"/>
-      <Unknown index="59" dependencies="3 4 8 32 33 35 38"/>
-      <Unknown index="60" dependencies="3 4 9 32 33 36 39"/>
-      <Unknown index="61" dependencies="11 12 15 32 33 40 43"/>
-      <Unknown index="62" dependencies="11 12 16 32 33 41 44"/>
-      <Unknown index="63" dependencies="11 12 17 32 33 42 45"/>
+      <Unknown index="58" dependencies="3 4 7 11 32 33 34 37"/>
+      <Unknown index="59" dependencies="3 4 8 11 32 33 35 38"/>
+      <Unknown index="60" dependencies="3 4 9 11 32 33 36 39"/>
+      <Unknown index="61" dependencies="3 4 11 12 15 32 33 40 43"/>
+      <Unknown index="62" dependencies="3 4 11 12 16 32 33 41 44"/>
+      <Unknown index="63" dependencies="3 4 11 12 17 32 33 42 45"/>
       <Unknown index="64" dependencies="24 25"/>
       <Unknown index="65" dependencies=""/>
       <Unknown index="66" dependencies=""/>

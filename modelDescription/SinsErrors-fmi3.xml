@@ -1,5 +1,5 @@
 <?xml version="1.0" encoding="UTF-8"?>
-<fmiModelDescription fmiVersion="3.0" modelName="SinsErrors" instantiationToken="{9a0d7e35-2c4b-4f8e-b6a1-71e3c5d2f084}" description="Strapdown INS error dynamics (Schuler loop after Matveev, Tula State University; Earth rate; vertical channel): attitude, velocity and position errors from gyro and accelerometer noise and biases, with their predicted 1-sigma envelopes" author="SinsErrors developers" version="0.1.0" license="MIT" generationTool="sinsfmu 0.1.0 (native C99)" generationDateAndTime="2026-12-15T02:43:26Z" variableNamingConvention="structured">
+<fmiModelDescription fmiVersion="3.0" modelName="SinsErrors" instantiationToken="{9a0d7e35-2c4b-4f8e-b6a1-71e3c5d2f084}" description="Strapdown INS error dynamics (Schuler loop after Matveev, Tula State University; Earth rate; vertical channel): attitude, velocity and position errors from gyro and accelerometer noise and biases, with their predicted 1-sigma envelopes" author="SinsErrors developers" version="0.1.0" license="MIT" generationTool="sinsfmu 0.1.0 (native C99)" generationDateAndTime="2026-12-17T16:56:31Z" variableNamingConvention="structured">
   <CoSimulation modelIdentifier="SinsErrors" needsExecutionTool="false" canBeInstantiatedOnlyOncePerProcess="false" canGetAndSetFMUState="true" canSerializeFMUState="true" canHandleVariableCommunicationStepSize="true" hasEventMode="false"/>
   <UnitDefinitions>
     <Unit name="rad">
@@ -55,34 +55,34 @@
   <ModelVariables>
     <Float64 name="time" valueReference="73" description="Simulation time [s]" causality="independent" variability="continuous" unit="s"/>
     <Int32 name="mode" valueReference="0" description="Model: 1 = schuler (the paper's decoupled channels), 2 = earth_rate (Earth-rate and Coriolis coupling at latitude)" causality="parameter" variability="fixed" min="1" max="2" start="1"/>
-    <Float64 name="gyro.arw" valueReference="1" description="Gyro angle random walk, white rate noise density [rad/s0.5]" causality="parameter" variability="fixed" unit="rad/s0.5" displayUnit="deg/h0.5" min="0.0" start="0.0008727"/>
-    <Float64 name="gyro.turn_on_bias_sigma" valueReference="2" description="Gyro turn-on bias 1-sigma, random constant per run [rad/s]" causality="parameter" variability="fixed" unit="rad/s" displayUnit="deg/h" min="0.0" start="0.0"/>
-    <Float64 name="gyro.markov_bias_sigma" valueReference="3" description="Gyro Gauss-Markov bias steady-state 1-sigma [rad/s]" causality="parameter" variability="fixed" unit="rad/s" displayUnit="deg/h" min="0.0" start="0.0"/>
-    <Float64 name="gyro.markov_bias_time" valueReference="4" description="Gyro Gauss-Markov bias correlation time, &gt; 0 [s]" causality="parameter" variability="fixed" unit="s" start="100.0"/>
-    <Float64 name="gyro.rate_random_walk" valueReference="5" description="Gyro rate random walk density [rad/s1.5]" causality="parameter" variability="fixed" unit="rad/s1.5" displayUnit="deg/h1.5" min="0.0" start="0.0"/>
-    <Float64 name="gyro.bias.x" valueReference="6" description="Gyro known constant bias, axis x (north) [rad/s]" causality="parameter" variability="fixed" unit="rad/s" displayUnit="deg/h" start="0.0"/>
-    <Float64 name="gyro.bias.y" valueReference="7" description="Gyro known constant bias, axis y (east) [rad/s]" causality="parameter" variability="fixed" unit="rad/s" displayUnit="deg/h" start="0.0"/>
-    <Float64 name="gyro.bias.z" valueReference="8" description="Gyro known constant bias, axis z (down) [rad/s]" causality="parameter" variability="fixed" unit="rad/s" displayUnit="deg/h" start="0.0"/>
-    <Float64 name="accel.vrw" valueReference="9" description="Accelerometer velocity random walk, white noise density [m/s1.5]" causality="parameter" variability="fixed" unit="m/s1.5" displayUnit="m/s/h0.5" min="0.0" start="0.0011"/>
-    <Float64 name="accel.turn_on_bias_sigma" valueReference="10" description="Accelerometer turn-on bias 1-sigma, random constant per run [m/s2]" causality="parameter" variability="fixed" unit="m/s2" displayUnit="ug" min="0.0" start="0.0"/>
-    <Float64 name="accel.markov_bias_sigma" valueReference="11" description="Accelerometer Gauss-Markov bias steady-state 1-sigma [m/s2]" causality="parameter" variability="fixed" unit="m/s2" displayUnit="ug" min="0.0" start="0.0"/>
-    <Float64 name="accel.markov_bias_time" valueReference="12" description="Accelerometer Gauss-Markov bias correlation time, &gt; 0 [s]" causality="parameter" variability="fixed" unit="s" start="100.0"/>
-    <Float64 name="accel.random_walk" valueReference="13" description="Accelerometer bias random walk density [m/s2.5]" causality="parameter" variability="fixed" unit="m/s2.5" displayUnit="ug/h0.5" min="0.0" start="0.0"/>
-    <Float64 name="accel.bias.x" valueReference="14" description="Accelerometer known constant bias, axis x (north) [m/s2]" causality="parameter" variability="fixed" unit="m/s2" displayUnit="ug" start="0.0"/>
-    <Float64 name="accel.bias.y" valueReference="15" description="Accelerometer known constant bias, axis y (east) [m/s2]" causality="parameter" variability="fixed" unit="m/s2" displayUnit="ug" start="0.0"/>
-    <Float64 name="accel.bias.z" valueReference="16" description="Accelerometer known constant bias, axis z (down) [m/s2]" causality="parameter" variability="fixed" unit="m/s2" displayUnit="ug" start="0.0"/>
-    <Float64 name="init.attitude_error.north" valueReference="17" description="Initial attitude error phi, north [rad]" causality="parameter" variability="fixed" unit="rad" displayUnit="deg" start="0.0"/>
-    <Float64 name="init.attitude_error.east" valueReference="18" description="Initial attitude error phi, east [rad]" causality="parameter" variability="fixed" unit="rad" displayUnit="deg" start="0.0"/>
-    <Float64 name="init.attitude_error.down" valueReference="19" description="Initial attitude error phi, down [rad]" causality="parameter" variability="fixed" unit="rad" displayUnit="deg" start="0.0"/>
-    <Float64 name="init.velocity_error.north" valueReference="20" description="Initial velocity error, north [m/s]" causality="parameter" variability="fixed" unit="m/s" start="0.0"/>
-    <Float64 name="init.velocity_error.east" valueReference="21" description="Initial velocity error, east [m/s]" causality="parameter" variability="fixed" unit="m/s" start="0.0"/>
-    <Float64 name="init.velocity_error.down" valueReference="22" description="Initial velocity error, down [m/s]" causality="parameter" variability="fixed" unit="m/s" start="0.0"/>
-    <Float64 name="init.position_error.north" valueReference="23" description="Initial position error, north [m]" causality="parameter" variability="fixed" unit="m" start="0.0"/>
-    <Float64 name="init.position_error.east" valueReference="24" description="Initial position error, east [m]" causality="parameter" variability="fixed" unit="m" start="0.0"/>
-    <Float64 name="init.position_error.down" valueReference="25" description="Initial position error, down [m]" causality="parameter" variability="fixed" unit="m" start="0.0"/>
-    <Float64 name="earth.g" valueReference="26" description="Gravity magnitude, &gt; 0 [m/s2]" causality="parameter" variability="fixed" unit="m/s2" start="9.81"/>
-    <Float64 name="earth.radius" valueReference="27" description="Earth radius, &gt; 0 [m]" causality="parameter" variability="fixed" unit="m" displayUnit="km" start="6371000.0"/>
-    <Float64 name="earth.rate" valueReference="28" description="Earth rotation rate [rad/s]" causality="parameter" variability="fixed" unit="rad/s" displayUnit="deg/h" min="0.0" start="7.292115e-05"/>
+    <Float64 name="gyro.arw" valueReference="1" description="Gyro angle random walk, white rate noise density [rad/s0.5]" causality="parameter" variability="fixed" unit="rad/s0.5" displayUnit="deg/h0.5" min="0.0" max="0.1" start="0.0008727"/>
+    <Float64 name="gyro.turn_on_bias_sigma" valueReference="2" description="Gyro turn-on bias 1-sigma, random constant per run [rad/s]" causality="parameter" variability="fixed" unit="rad/s" displayUnit="deg/h" min="0.0" max="1.0" start="0.0"/>
+    <Float64 name="gyro.markov_bias_sigma" valueReference="3" description="Gyro Gauss-Markov bias steady-state 1-sigma [rad/s]" causality="parameter" variability="fixed" unit="rad/s" displayUnit="deg/h" min="0.0" max="1.0" start="0.0"/>
+    <Float64 name="gyro.markov_bias_time" valueReference="4" description="Gyro Gauss-Markov bias correlation time, &gt; 0 [s]" causality="parameter" variability="fixed" unit="s" min="1.0" max="1000000000.0" start="100.0"/>
+    <Float64 name="gyro.rate_random_walk" valueReference="5" description="Gyro rate random walk density [rad/s1.5]" causality="parameter" variability="fixed" unit="rad/s1.5" displayUnit="deg/h1.5" min="0.0" max="0.01" start="0.0"/>
+    <Float64 name="gyro.bias.x" valueReference="6" description="Gyro known constant bias, axis x (north) [rad/s]" causality="parameter" variability="fixed" unit="rad/s" displayUnit="deg/h" min="-1.0" max="1.0" start="0.0"/>
+    <Float64 name="gyro.bias.y" valueReference="7" description="Gyro known constant bias, axis y (east) [rad/s]" causality="parameter" variability="fixed" unit="rad/s" displayUnit="deg/h" min="-1.0" max="1.0" start="0.0"/>
+    <Float64 name="gyro.bias.z" valueReference="8" description="Gyro known constant bias, axis z (down) [rad/s]" causality="parameter" variability="fixed" unit="rad/s" displayUnit="deg/h" min="-1.0" max="1.0" start="0.0"/>
+    <Float64 name="accel.vrw" valueReference="9" description="Accelerometer velocity random walk, white noise density [m/s1.5]" causality="parameter" variability="fixed" unit="m/s1.5" displayUnit="m/s/h0.5" min="0.0" max="1.0" start="0.0011"/>
+    <Float64 name="accel.turn_on_bias_sigma" valueReference="10" description="Accelerometer turn-on bias 1-sigma, random constant per run [m/s2]" causality="parameter" variability="fixed" unit="m/s2" displayUnit="ug" min="0.0" max="10.0" start="0.0"/>
+    <Float64 name="accel.markov_bias_sigma" valueReference="11" description="Accelerometer Gauss-Markov bias steady-state 1-sigma [m/s2]" causality="parameter" variability="fixed" unit="m/s2" displayUnit="ug" min="0.0" max="10.0" start="0.0"/>
+    <Float64 name="accel.markov_bias_time" valueReference="12" description="Accelerometer Gauss-Markov bias correlation time, &gt; 0 [s]" causality="parameter" variability="fixed" unit="s" min="1.0" max="1000000000.0" start="100.0"/>
+    <Float64 name="accel.random_walk" valueReference="13" description="Accelerometer bias random walk density [m/s2.5]" causality="parameter" variability="fixed" unit="m/s2.5" displayUnit="ug/h0.5" min="0.0" max="0.1" start="0.0"/>
+    <Float64 name="accel.bias.x" valueReference="14" description="Accelerometer known constant bias, axis x (north) [m/s2]" causality="parameter" variability="fixed" unit="m/s2" displayUnit="ug" min="-10.0" max="10.0" start="0.0"/>
+    <Float64 name="accel.bias.y" valueReference="15" description="Accelerometer known constant bias, axis y (east) [m/s2]" causality="parameter" variability="fixed" unit="m/s2" displayUnit="ug" min="-10.0" max="10.0" start="0.0"/>
+    <Float64 name="accel.bias.z" valueReference="16" description="Accelerometer known constant bias, axis z (down) [m/s2]" causality="parameter" variability="fixed" unit="m/s2" displayUnit="ug" min="-10.0" max="10.0" start="0.0"/>
+    <Float64 name="init.attitude_error.north" valueReference="17" description="Initial attitude error phi, north [rad]" causality="parameter" variability="fixed" unit="rad" displayUnit="deg" min="-1.0" max="1.0" start="0.0"/>
+    <Float64 name="init.attitude_error.east" valueReference="18" description="Initial attitude error phi, east [rad]" causality="parameter" variability="fixed" unit="rad" displayUnit="deg" min="-1.0" max="1.0" start="0.0"/>
+    <Float64 name="init.attitude_error.down" valueReference="19" description="Initial attitude error phi, down [rad]" causality="parameter" variability="fixed" unit="rad" displayUnit="deg" min="-1.0" max="1.0" start="0.0"/>
+    <Float64 name="init.velocity_error.north" valueReference="20" description="Initial velocity error, north [m/s]" causality="parameter" variability="fixed" unit="m/s" min="-10000.0" max="10000.0" start="0.0"/>
+    <Float64 name="init.velocity_error.east" valueReference="21" description="Initial velocity error, east [m/s]" causality="parameter" variability="fixed" unit="m/s" min="-10000.0" max="10000.0" start="0.0"/>
+    <Float64 name="init.velocity_error.down" valueReference="22" description="Initial velocity error, down [m/s]" causality="parameter" variability="fixed" unit="m/s" min="-10000.0" max="10000.0" start="0.0"/>
+    <Float64 name="init.position_error.north" valueReference="23" description="Initial position error, north [m]" causality="parameter" variability="fixed" unit="m" min="-10000000.0" max="10000000.0" start="0.0"/>
+    <Float64 name="init.position_error.east" valueReference="24" description="Initial position error, east [m]" causality="parameter" variability="fixed" unit="m" min="-10000000.0" max="10000000.0" start="0.0"/>
+    <Float64 name="init.position_error.down" valueReference="25" description="Initial position error, down [m]" causality="parameter" variability="fixed" unit="m" min="-10000000.0" max="10000000.0" start="0.0"/>
+    <Float64 name="earth.g" valueReference="26" description="Gravity magnitude, &gt; 0 [m/s2]" causality="parameter" variability="fixed" unit="m/s2" min="0.1" max="100.0" start="9.81"/>
+    <Float64 name="earth.radius" valueReference="27" description="Earth radius, &gt; 0 [m]" causality="parameter" variability="fixed" unit="m" displayUnit="km" min="100000.0" max="100000000.0" start="6371000.0"/>
+    <Float64 name="earth.rate" valueReference="28" description="Earth rotation rate [rad/s]" causality="parameter" variability="fixed" unit="rad/s" displayUnit="deg/h" min="0.0" max="0.001" start="7.292115e-05"/>
     <Float64 name="latitude" valueReference="29" description="Latitude, |latitude| &lt; 90 deg in earth_rate mode [rad]" causality="parameter" variability="fixed" unit="rad" displayUnit="deg" min="-1.5707963267948966" max="1.5707963267948966" start="0.9599"/>
     <Int32 name="vertical_channel" valueReference="30" description="Vertical channel: 0 = integrate (no gravity feedback), 1 = inertial (2g/R feedback, unstable), 2 = aided (vertical errors held at 0)" causality="parameter" variability="fixed" min="0" max="2" start="0"/>
     <Int32 name="seed" valueReference="31" description="Key of the run's Philox4x64-10 random stream" causality="parameter" variability="fixed" min="0" max="2147483647" start="1"/>
@@ -169,12 +169,12 @@
     <InitialUnknown valueReference="54" dependencies="23"/>
     <InitialUnknown valueReference="55" dependencies="24"/>
     <InitialUnknown valueReference="56" dependencies="25 30"/>
-    <InitialUnknown valueReference="57" dependencies="2 3 6 31 32 33 36"/>
-    <InitialUnknown valueReference="58" dependencies="2 3 7 31 32 34 37"/>
-    <InitialUnknown valueReference="59" dependencies="2 3 8 31 32 35 38"/>
-    <InitialUnknown valueReference="60" dependencies="10 11 14 31 32 39 42"/>
-    <InitialUnknown valueReference="61" dependencies="10 11 15 31 32 40 43"/>
-    <InitialUnknown valueReference="62" dependencies="10 11 16 31 32 41 44"/>
+    <InitialUnknown valueReference="57" dependencies="2 3 6 10 31 32 33 36"/>
+    <InitialUnknown valueReference="58" dependencies="2 3 7 10 31 32 34 37"/>
+    <InitialUnknown valueReference="59" dependencies="2 3 8 10 31 32 35 38"/>
+    <InitialUnknown valueReference="60" dependencies="2 3 10 11 14 31 32 39 42"/>
+    <InitialUnknown valueReference="61" dependencies="2 3 10 11 15 31 32 40 43"/>
+    <InitialUnknown valueReference="62" dependencies="2 3 10 11 16 31 32 41 44"/>
     <InitialUnknown valueReference="63" dependencies="23 24"/>
     <InitialUnknown valueReference="64" dependencies=""/>
     <InitialUnknown valueReference="65" dependencies=""/>

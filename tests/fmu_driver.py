@@ -143,11 +143,11 @@ def column(name: str) -> int:
 
 # Start values that every implementation must refuse, and words its message must contain.
 BAD_STARTS = [
-    pytest.param({"gyro.arw": -1.0}, ("gyro.arw", ">= 0", "-1.0"), id="negative-sigma"),
+    pytest.param({"gyro.arw": -1.0}, ("gyro.arw", "[0, 0.1]", "-1.0"), id="negative-sigma"),
     pytest.param(
-        {"accel.markov_bias_time": 0.0}, ("accel.markov_bias_time", "> 0"), id="zero-time-constant"
+        {"accel.markov_bias_time": 0.0}, ("accel.markov_bias_time", "[1, "), id="zero-time-constant"
     ),
-    pytest.param({"earth.radius": -5.0}, ("earth.radius", "> 0"), id="negative-radius"),
+    pytest.param({"earth.radius": -5.0}, ("earth.radius", "[100000, "), id="negative-radius"),
     pytest.param({"mode": 2, "latitude": math.pi / 2}, ("latitude", "90 deg"), id="latitude-pole"),
     pytest.param({"mode": 3}, ("mode", "1 = schuler, 2 = earth_rate", "got 3"), id="unknown-mode"),
     pytest.param({"vertical_channel": 7}, ("vertical_channel", "2 = aided"), id="unknown-vertical"),

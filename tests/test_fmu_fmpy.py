@@ -342,7 +342,7 @@ def test_simulate_fmu_stops_at_the_start_and_says_why_on_stderr(
     )
     assert np.all(result["time"] == 0.0)
     err = capfd.readouterr().err
-    assert "gyro.arw must be >= 0" in err and "doStep" in err, err
+    assert "gyro.arw must be a finite number in [0, " in err and "doStep" in err, err
 
 
 def test_nan_input_fails_the_step_with_the_input_named(fmu_path: Path) -> None:

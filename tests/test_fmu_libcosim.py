@@ -295,9 +295,9 @@ def _fmu_error_lines(run: dict[str, Any]) -> list[str]:
 @pytest.mark.parametrize(
     ("variable", "value", "words"),
     [
-        ("gyro.arw", -1.0, ("gyro.arw", ">= 0")),
-        ("accel.markov_bias_time", 0.0, ("accel.markov_bias_time", "> 0")),
-        ("earth.radius", -1.0, ("earth.radius", "> 0")),
+        ("gyro.arw", -1.0, ("gyro.arw", "[0, 0.1]")),
+        ("accel.markov_bias_time", 0.0, ("accel.markov_bias_time", "[1, ")),
+        ("earth.radius", -1.0, ("earth.radius", "[100000, ")),
         ("mode", 7, ("mode",)),
         ("gyro.bias_input.x", math.nan, ("gyro.bias_input.x", "nan", "finite")),
     ],

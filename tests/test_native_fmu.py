@@ -644,7 +644,7 @@ def test_libcosim_survives_a_bad_parameter_of_the_native_fmu(
     (phase,) = run["phases"]
     assert not phase["ok"] and phase["error"], _describe(run)
     text = run["stdout"] + run["stderr"]
-    assert "gyro.arw" in text and ">= 0" in text, _describe(run)
+    assert "gyro.arw" in text and "[0, 0.1]" in text, _describe(run)
 
 
 # -- FMI 3.0 specifics ----------------------------------------------------------------------
@@ -736,7 +736,7 @@ def _date(text: str) -> str:
 @pytest.mark.parametrize(
     ("start", "words"),
     [
-        ({"gyro.arw": -1.0}, ("gyro.arw", ">= 0")),
+        ({"gyro.arw": -1.0}, ("gyro.arw", "[0, 0.1]")),
         ({"mode": 3}, ("mode", "got 3")),
         ({"accel.noise_input.y": math.inf}, ("accel.noise_input.y", "finite")),
     ],

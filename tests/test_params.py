@@ -4,9 +4,18 @@ from __future__ import annotations
 
 import math
 
+import numpy as np
 import pytest
 
-from sinsfmu.params import EARTH_RATE, SinsParameters, parameter_names, validate
+from sinsfmu.params import (
+    EARTH_RATE,
+    PARAMETER_SPECS,
+    ParameterSpec,
+    SinsParameters,
+    check_parameter,
+    parameter_names,
+    validate,
+)
 from sinsfmu.stepper import Stepper
 from sinsfmu.units import to_si
 
@@ -14,33 +23,81 @@ from sinsfmu.units import to_si
 @pytest.mark.parametrize(
     ("name", "value", "fragment"),
     [
-        ("gyro.arw", -1.0, ">= 0"),
-        ("accel.vrw", math.nan, "finite"),
-        ("gyro.turn_on_bias_sigma", -1e-6, ">= 0"),
-        ("accel.markov_bias_sigma", -1.0, ">= 0"),
-        ("gyro.markov_bias_time", 0.0, "> 0"),
-        ("accel.markov_bias_time", -5.0, "> 0"),
-        ("gyro.rate_random_walk", -1.0, ">= 0"),
-        ("accel.random_walk", math.inf, "finite"),
-        ("gyro.bias.z", math.nan, "finite"),
-        ("init.position_error.east", math.inf, "finite"),
-        ("earth.radius", 0.0, "> 0"),
-        ("earth.g", -9.81, "> 0"),
-        ("earth.rate", -1.0, ">= 0"),
-        ("mode", 3, "one of"),
-        ("vertical_channel", 7, "one of"),
-        ("seed", -1, "0 .."),
-        ("seed", 2**31, "0 .."),
-        ("latitude", 2.0, "pi/2"),
+        ("gyro.arw", -1.0, "in [0, 0.1] rad/s0.5, got -1.0"),
+        ("gyro.arw", 0.2, "in [0, 0.1] rad/s0.5, got 0.2"),
+        ("accel.vrw", math.nan, "finite number in [0, 1] m/s1.5, got nan"),
+        ("gyro.turn_on_bias_sigma", -1e-6, "[0, 1] rad/s, got -1e-06"),
+        ("accel.markov_bias_sigma", -1.0, "[0, 10] m/s2"),
+        ("gyro.markov_bias_time", 0.0, "[1, 1e+09] s"),
+        ("accel.markov_bias_time", 1e-300, "[1, 1e+09] s, got 1e-300"),
+        ("gyro.rate_random_walk", -1.0, "[0, 0.01] rad/s1.5"),
+        ("accel.random_walk", math.inf, "finite number in [0, 0.1] m/s2.5, got inf"),
+        ("gyro.bias.z", math.nan, "finite number in [-1, 1] rad/s"),
+        ("init.position_error.east", -math.inf, "[-1e+07, 1e+07] m, got -inf"),
+        ("earth.radius", 0.0, "[100000, 1e+08] m"),
+        ("earth.radius", 1e-300, "got 1e-300"),
+        ("earth.g", -9.81, "[0.1, 100] m/s2"),
+        ("earth.rate", -1.0, "[0, 0.001] rad/s"),
+        ("mode", 3, "one of 1 = schuler, 2 = earth_rate, got 3"),
+        ("vertical_channel", 7, "one of 0 = integrate, 1 = inertial, 2 = aided"),
+        ("seed", -1, "an integer in 0 .. 2147483647, got -1"),
+        ("seed", 2**31, "0 .. 2147483647"),
+        ("latitude", 2.0, "[-pi/2, pi/2] rad"),
+        ("noise_enabled", 2, "a Boolean, got 2"),
     ],
 )
-def test_invalid_parameter_is_named(name: str, value: float, fragment: str) -> None:
+def test_invalid_parameter_is_named_with_its_range(name: str, value: float, fragment: str) -> None:
     params = SinsParameters.from_flat({name: value})
     with pytest.raises(ValueError, match=name.replace(".", r"\.")) as info:
         validate(params)
+    assert str(info.value).startswith(f"{name} must be ")
     assert fragment in str(info.value)
     with pytest.raises(ValueError, match=name.replace(".", r"\.")):
         Stepper(params)
+
+
+def test_every_number_has_a_declared_range_with_a_reason() -> None:
+    """Each Real and Integer parameter is bounded on both sides, its default inside."""
+    for spec in PARAMETER_SPECS:
+        if spec.type == "Boolean":
+            continue
+        assert spec.low is not None and spec.high is not None, spec.name
+        assert spec.low <= spec.start <= spec.high, spec.name
+        assert spec.why, f"{spec.name}: say why the range is physical"
+        assert check_parameter(spec, spec.low) is None and check_parameter(spec, spec.high) is None
+
+
+@pytest.mark.parametrize("spec", [s for s in PARAMETER_SPECS if s.type != "Boolean"], ids=str)
+def test_range_bounds_run_with_finite_outputs(spec: ParameterSpec) -> None:
+    """At either end of its range (every source on), a parameter gives finite P and outputs
+    over a 3 h run, small and large steps alike, in both modes."""
+    base = {
+        "gyro.turn_on_bias_sigma": 1e-4,
+        "gyro.markov_bias_sigma": 1e-4,
+        "gyro.rate_random_walk": 1e-6,
+        "accel.turn_on_bias_sigma": 1e-3,
+        "accel.markov_bias_sigma": 1e-3,
+        "accel.random_walk": 1e-5,
+    }
+    for mode in (1, 2):
+        for bound in (spec.low, spec.high):
+            assert bound is not None
+            values = {**base, "mode": mode, spec.name: bound}
+            if spec.name == "latitude" and mode == 2:
+                values["latitude"] = math.nextafter(bound, 0.0) if bound else bound
+            params = SinsParameters.from_flat(values)
+            stepper = Stepper(params)
+            for h in (0.01, 1.0, 10.0) + (100.0,) * 100:  # 3 h, small and large steps
+                stepper.step(h)
+            assert np.all(np.isfinite(stepper.outputs())), values
+            assert np.all(np.isfinite(stepper.P)), values
+
+
+def test_presets_are_inside_the_declared_ranges() -> None:
+    from sinsfmu.presets import PRESETS
+
+    for preset in PRESETS.values():
+        validate(preset.parameters())
 
 
 def test_latitude_of_90_degrees_is_rejected_in_earth_rate_mode_only() -> None:

@@ -14,7 +14,6 @@
 
 /* The FMI 3.0 instantiation token; the build copies it into modelDescription.xml. */
 #define SINS_FMI3_TOKEN "{9a0d7e35-2c4b-4f8e-b6a1-71e3c5d2f084}"
-#define SINS_VR_TIME 73u
 
 typedef struct {
     size_t size;

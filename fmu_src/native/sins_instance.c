@@ -44,14 +44,16 @@ static void input_message(const SinsInstance *inst, int k, char *buf, size_t siz
              sins_variable_name(SINS_VR_FIRST_INPUT + (unsigned)k), text);
 }
 
-/* External sensor errors: per axis, bias input + noise input. */
+/* External sensor errors: each input adds to its sensor error (variables.external_errors);
+ * -0.0 is the exact additive identity, so one input passes through unchanged. */
 static void external_inputs(const SinsInstance *inst, double ext[SINS_N_INPUTS])
 {
-    const double *v = inst->model.inputs;
     int k;
-    for (k = 0; k < 3; ++k) {
-        ext[k] = v[k] + v[3 + k];
-        ext[3 + k] = v[6 + k] + v[9 + k];
+    for (k = 0; k < SINS_N_INPUTS; ++k) {
+        ext[k] = -0.0;
+    }
+    for (k = 0; k < SINS_N_INPUT_VARS; ++k) {
+        ext[sins_input_target[k]] += inst->model.inputs[k];
     }
 }
 
@@ -166,12 +168,7 @@ int sins_instance_set_real(SinsInstance *inst, unsigned vr, double value)
 
 static int *integer_variable(SinsInstance *inst, unsigned vr)
 {
-    switch (vr) {
-    case SINS_VR_MODE: return &inst->model.params.mode;
-    case SINS_VR_VERTICAL_CHANNEL: return &inst->model.params.vertical_channel;
-    case SINS_VR_SEED: return &inst->model.params.seed;
-    default: return NULL;
-    }
+    return sins_int_parameter(&inst->model.params, vr, SINS_INTEGER);
 }
 
 int sins_instance_get_integer(SinsInstance *inst, unsigned vr, int *value)
@@ -199,22 +196,24 @@ int sins_instance_set_integer(SinsInstance *inst, unsigned vr, int value)
 
 int sins_instance_get_boolean(SinsInstance *inst, unsigned vr, int *value)
 {
-    if (vr != SINS_VR_NOISE_ENABLED) {
+    const int *v = sins_int_parameter(&inst->model.params, vr, SINS_BOOLEAN);
+    if (v == NULL) {
         return no_variable(inst, "Boolean", vr);
     }
-    *value = inst->model.params.noise_enabled;
+    *value = *v;
     return SINS_OK;
 }
 
 int sins_instance_set_boolean(SinsInstance *inst, unsigned vr, int value)
 {
-    if (vr != SINS_VR_NOISE_ENABLED) {
+    int *v = sins_int_parameter(&inst->model.params, vr, SINS_BOOLEAN);
+    if (v == NULL) {
         return no_variable(inst, "Boolean", vr);
     }
     if (parameter_settable(inst, vr) != SINS_OK) {
         return SINS_ERROR;
     }
-    inst->model.params.noise_enabled = value ? 1 : 0;
+    *v = value ? 1 : 0;
     return SINS_OK;
 }
 

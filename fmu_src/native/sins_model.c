@@ -7,7 +7,7 @@
 /* The 9 x 9 navigation block (model.navigation_matrix), before any state is dropped. */
 static void navigation_matrix(const SinsParams *p, double f[81])
 {
-    const double g = p->g, r = p->radius;
+    const double g = p->earth.g, r = p->earth.radius;
     int k;
     memset(f, 0, 81 * sizeof *f);
 #define F9(i, j) f[(i) * 9 + (j)]
@@ -15,7 +15,7 @@ static void navigation_matrix(const SinsParams *p, double f[81])
         F9(SINS_P_N + k, SINS_V_N + k) = 1.0;
     }
     if (p->mode == SINS_EARTH_RATE) {
-        const double w = p->earth_rate;
+        const double w = p->earth.rate;
         const double sl = sin(p->latitude), cl = cos(p->latitude);
         const double tl = sl / cl;
         F9(SINS_PHI_N, SINS_PHI_E) = -w * sl;
@@ -45,40 +45,46 @@ static void navigation_matrix(const SinsParams *p, double f[81])
 #undef F9
 }
 
+/* The equations of one source (sensors.SOURCE_TABLE, the Python twin of each case):
+ * 0 if the sensor has no such state, else 1 with b's decay rate, drive and initial sigma. */
+static int source_state(int source, const SinsSensorParams *s, SinsBiasState *b)
+{
+    switch (source) {
+    case SINS_SOURCE_TURN_ON_BIAS:
+        b->initial_sigma = s->turn_on_bias_sigma;
+        return s->turn_on_bias_sigma > 0.0;
+    case SINS_SOURCE_MARKOV_BIAS:
+        b->decay_rate = 1.0 / s->markov_bias_time;
+        b->drive_density = s->markov_bias_sigma * sqrt(2.0 / s->markov_bias_time);
+        b->initial_sigma = s->markov_bias_sigma;
+        return s->markov_bias_sigma > 0.0;
+    case SINS_SOURCE_RANDOM_WALK:
+        b->drive_density = s->random_walk;
+        return s->random_walk > 0.0;
+    default:
+        return 0;
+    }
+}
+
 /* Append the bias states the parameters call for, in the documented order. */
 static void sensor_states(const SinsParams *p, SinsSystem *sys)
 {
     int source, sensor, axis;
     sys->n_bias = 0;
-    for (source = 0; source < 3; ++source) {
-        for (sensor = 0; sensor < 2; ++sensor) {
+    for (source = 0; source < SINS_N_SOURCES; ++source) {
+        for (sensor = 0; sensor < SINS_N_SENSORS; ++sensor) {
             const SinsSensorParams *s = sensor == 0 ? &p->gyro : &p->accel;
-            for (axis = 0; axis < 3; ++axis) {
-                SinsBiasState b;
-                b.sensor = sensor;
-                b.source = source;
+            SinsBiasState b;
+            b.sensor = sensor;
+            b.source = source;
+            b.decay_rate = 0.0;
+            b.drive_density = 0.0;
+            b.initial_sigma = 0.0;
+            if (!source_state(source, s, &b)) {
+                continue;
+            }
+            for (axis = 0; axis < SINS_N_AXES; ++axis) {
                 b.axis = axis;
-                b.decay_rate = 0.0;
-                b.drive_density = 0.0;
-                b.initial_sigma = 0.0;
-                if (source == SINS_SOURCE_TURN_ON) {
-                    if (!(s->turn_on_bias_sigma > 0.0)) {
-                        continue;
-                    }
-                    b.initial_sigma = s->turn_on_bias_sigma;
-                } else if (source == SINS_SOURCE_MARKOV) {
-                    if (!(s->markov_bias_sigma > 0.0)) {
-                        continue;
-                    }
-                    b.decay_rate = 1.0 / s->markov_bias_time;
-                    b.drive_density = s->markov_bias_sigma * sqrt(2.0 / s->markov_bias_time);
-                    b.initial_sigma = s->markov_bias_sigma;
-                } else {
-                    if (!(s->random_walk > 0.0)) {
-                        continue;
-                    }
-                    b.drive_density = s->random_walk;
-                }
                 sys->bias[sys->n_bias++] = b;
             }
         }
@@ -91,9 +97,9 @@ void sins_build_system(const SinsParams *p, SinsSystem *sys)
     int kept[SINS_N_ERROR];
     int i, j, k, n;
     const double *init[3];
-    init[0] = p->init_attitude;
-    init[1] = p->init_velocity;
-    init[2] = p->init_position;
+    init[0] = p->init.attitude_error;
+    init[1] = p->init.velocity_error;
+    init[2] = p->init.position_error;
     memset(sys, 0, sizeof *sys);
     sys->n_error = 0;
     for (i = 0; i < SINS_N_ERROR; ++i) {
@@ -115,7 +121,7 @@ void sins_build_system(const SinsParams *p, SinsSystem *sys)
     /* sensor errors enter phi with -1 (gyro) and dv with +1 (accelerometer) */
     for (k = 0; k < 2; ++k) {
         const double coupling = k == 0 ? -1.0 : 1.0;
-        const double white = k == 0 ? p->gyro.white : p->accel.white;
+        const double white_noise = k == 0 ? p->gyro.white_noise : p->accel.white_noise;
         int axis;
         for (axis = 0; axis < 3; ++axis) {
             const int row = sys->error_index[(k == 0 ? SINS_PHI_N : SINS_V_N) + axis];
@@ -123,8 +129,8 @@ void sins_build_system(const SinsParams *p, SinsSystem *sys)
                 continue;
             }
             sys->B[row * SINS_N_INPUTS + 3 * k + axis] = coupling;
-            if (white > 0.0) {
-                const double col = coupling * white;
+            if (white_noise > 0.0) {
+                const double col = coupling * white_noise;
                 sys->Qc[row * n + row] += col * col;
             }
         }

@@ -5,9 +5,10 @@
  *  1. attitude error phi [rad] N E D;
  *  2. velocity error [m/s] N E D (D dropped when vertical_channel = 2, aided);
  *  3. position error [m] N E D (D dropped when vertical_channel = 2);
- *  4. sensor bias states, present only when their parameter is > 0: turn-on biases
- *     (gyro x y z, then accelerometer x y z), then Gauss-Markov biases (same order), then
- *     random walks (same order). Gyro states in rad/s, accelerometer states in m/s^2.
+ *  4. sensor bias states, present only when their parameter is > 0, per source of
+ *     sensors.SOURCE_TABLE (SINS_SOURCE_*: turn-on biases, Gauss-Markov biases, random
+ *     walks), each gyro x y z then accelerometer x y z. Gyro states in rad/s,
+ *     accelerometer states in m/s^2.
  * u = (gyro x y z [rad/s], accel x y z [m/s^2]); w is unit white noise and, because every
  * column of G drives one state, Qc = G G^T is diagonal. Signs: dphi/dt = ... - eps,
  * ddv/dt = ... + da. */
@@ -18,7 +19,7 @@
 
 #define SINS_N_ERROR 9
 #define SINS_N_INPUTS 6
-#define SINS_MAX_BIAS 18
+#define SINS_MAX_BIAS (SINS_N_SOURCES * SINS_N_SENSORS * SINS_N_AXES) /* sins_interface.h */
 #define SINS_MAX_STATES (SINS_N_ERROR + SINS_MAX_BIAS)
 
 /* Indices of the nine navigation errors before any is dropped. */
@@ -27,7 +28,6 @@ enum {
     SINS_V_N, SINS_V_E, SINS_V_D,
     SINS_P_N, SINS_P_E, SINS_P_D
 };
-enum { SINS_SOURCE_TURN_ON, SINS_SOURCE_MARKOV, SINS_SOURCE_RANDOM_WALK };
 
 /* One stochastic bias state (sensors.SensorState). */
 typedef struct {

@@ -74,27 +74,28 @@ void sins_state_write(const SinsModel *m, unsigned char *buf)
 {
     const uint32_t n = m->has_run ? (uint32_t)m->run.sys.n : 0u;
     SinsParams params = m->params;
-    unsigned vr, i;
-    memcpy(buf, MAGIC, sizeof MAGIC);
-    put_u32(buf + 16, SINS_STATE_VERSION);
-    put_u32(buf + 20, (uint32_t)size_for(n));
-    put_u32(buf + 24, m->phase);
-    put_u32(buf + 28, n);
-    put_u32(buf + 32, (uint32_t)params.mode);
-    put_u32(buf + 36, (uint32_t)params.vertical_channel);
-    put_u32(buf + 40, (uint32_t)params.seed);
-    put_u32(buf + 44, (uint32_t)params.noise_enabled);
-    for (vr = 1; vr <= SINS_N_REAL_PARAMS; ++vr) {
-        put_f64(buf + 48 + 8 * (vr - 1), *sins_real_parameter(&params, vr));
+    unsigned i;
+    memcpy(buf + SINS_STATE_AT_MAGIC, MAGIC, sizeof MAGIC);
+    put_u32(buf + SINS_STATE_AT_VERSION, SINS_STATE_VERSION);
+    put_u32(buf + SINS_STATE_AT_SIZE, (uint32_t)size_for(n));
+    put_u32(buf + SINS_STATE_AT_PHASE, m->phase);
+    put_u32(buf + SINS_STATE_AT_N, n);
+    for (i = 0; i < SINS_N_INTEGER_PARAMS; ++i) {
+        const unsigned vr = sins_integer_vrs[i];
+        put_u32(buf + SINS_STATE_AT_INTEGERS + 4 * i,
+                (uint32_t)*sins_int_parameter(&params, vr, sins_parameters[vr].type));
+    }
+    for (i = 0; i < SINS_N_REAL_PARAMS; ++i) {
+        put_f64(buf + SINS_STATE_AT_REALS + 8 * i, *sins_real_parameter(&params, sins_real_vrs[i]));
     }
     for (i = 0; i < SINS_N_INPUT_VARS; ++i) {
-        put_f64(buf + 280 + 8 * i, m->inputs[i]);
+        put_f64(buf + SINS_STATE_AT_INPUTS + 8 * i, m->inputs[i]);
     }
-    put_f64(buf + 376, m->has_run ? m->run.time : 0.0);
-    put_u64(buf + 384, m->has_run ? m->run.steps : 0u);
-    put_u64(buf + 392, m->has_run ? m->run.normals.position : 0u);
+    put_f64(buf + SINS_STATE_AT_TIME, m->has_run ? m->run.time : 0.0);
+    put_u64(buf + SINS_STATE_AT_STEPS, m->has_run ? m->run.steps : 0u);
+    put_u64(buf + SINS_STATE_AT_NORMALS, m->has_run ? m->run.normals.position : 0u);
     for (i = 0; i < SINS_N_INPUTS; ++i) {
-        put_f64(buf + 400 + 8 * i, m->has_run ? m->run.external[i] : 0.0);
+        put_f64(buf + SINS_STATE_AT_EXTERNAL + 8 * i, m->has_run ? m->run.external[i] : 0.0);
     }
     for (i = 0; i < n; ++i) {
         put_f64(buf + SINS_STATE_HEADER + 8 * i, sins_stepper_states(&m->run)[i]);
@@ -102,15 +103,15 @@ void sins_state_write(const SinsModel *m, unsigned char *buf)
     if (m->has_run) {
         const SinsCovariance *c = &m->run.covariance;
         double origin[SINS_MAX_STATES * SINS_MAX_STATES];
-        put_f64(buf + 448, sins_covariance_block_step(c));
-        put_f64(buf + 456, c->last_step);
-        put_u64(buf + 464, (uint64_t)c->offset);
+        put_f64(buf + SINS_STATE_AT_BLOCK_STEP, sins_covariance_block_step(c));
+        put_f64(buf + SINS_STATE_AT_LAST_STEP, c->last_step);
+        put_u64(buf + SINS_STATE_AT_BLOCK_OFFSET, (uint64_t)c->offset);
         sins_covariance_origin(c, origin);
         for (i = 0; i < n * n; ++i) {
             put_f64(buf + SINS_STATE_HEADER + 8 * (n + i), origin[i]);
         }
     } else {
-        memset(buf + 448, 0, 24);
+        memset(buf + SINS_STATE_AT_BLOCK_STEP, 0, SINS_STATE_HEADER - SINS_STATE_AT_BLOCK_STEP);
     }
 }
 
@@ -127,26 +128,28 @@ int sins_state_check(const unsigned char *buf, size_t size, char *msg, size_t ms
     if (buf == NULL || size < SINS_STATE_HEADER || memcmp(buf, MAGIC, sizeof MAGIC) != 0) {
         return fail(msg, msg_size, "not a SinsErrors native FMU state (magic missing)");
     }
-    if (get_u32(buf + 16) != SINS_STATE_VERSION) {
+    if (get_u32(buf + SINS_STATE_AT_VERSION) != SINS_STATE_VERSION) {
         snprintf(msg, msg_size, "unsupported state version %u (expected %u)",
-                 (unsigned)get_u32(buf + 16), SINS_STATE_VERSION);
+                 (unsigned)get_u32(buf + SINS_STATE_AT_VERSION), SINS_STATE_VERSION);
         return -1;
     }
-    n = get_u32(buf + 28);
-    if (n > SINS_MAX_STATES || get_u32(buf + 20) != size_for(n) || size != size_for(n)) {
+    n = get_u32(buf + SINS_STATE_AT_N);
+    if (n > SINS_MAX_STATES || get_u32(buf + SINS_STATE_AT_SIZE) != size_for(n) ||
+        size != size_for(n)) {
         return fail(msg, msg_size, "malformed state: size does not match its header");
     }
-    if (get_u32(buf + 24) < 1 || get_u32(buf + 24) > 4) {
+    if (get_u32(buf + SINS_STATE_AT_PHASE) < 1 || get_u32(buf + SINS_STATE_AT_PHASE) > 4) {
         return fail(msg, msg_size, "malformed state: unknown life-cycle phase");
     }
-    for (i = 48; i < size; i += 8) {
-        if (i != 464 && !isfinite(get_f64(buf + i))) { /* 464: an integer */
+    for (i = SINS_STATE_AT_REALS; i < size; i += 8) {
+        if (i != SINS_STATE_AT_BLOCK_OFFSET && !isfinite(get_f64(buf + i))) { /* an integer */
             return fail(msg, msg_size, "malformed state: non-finite value");
         }
     }
     {
-        const double block_step = get_f64(buf + 448), last_step = get_f64(buf + 456);
-        const uint64_t offset = get_u64(buf + 464);
+        const double block_step = get_f64(buf + SINS_STATE_AT_BLOCK_STEP);
+        const double last_step = get_f64(buf + SINS_STATE_AT_LAST_STEP);
+        const uint64_t offset = get_u64(buf + SINS_STATE_AT_BLOCK_OFFSET);
         if (block_step < 0.0 || last_step < 0.0 || offset > SINS_BLOCK ||
             (offset > 0) != (block_step > 0.0)) {
             return fail(msg, msg_size, "malformed state: covariance block fields");
@@ -160,28 +163,30 @@ int sins_state_read(SinsModel *m, const unsigned char *buf, size_t size, char *m
 {
     SinsModel *next;
     uint32_t n;
-    unsigned vr, i;
+    unsigned i;
     char why[256];
     if (sins_state_check(buf, size, msg, msg_size) != 0) {
         return -1;
     }
-    n = get_u32(buf + 28);
+    n = get_u32(buf + SINS_STATE_AT_N);
     next = sins_alloc(sizeof *next);
     if (next == NULL) {
         snprintf(msg, msg_size, "out of memory restoring the state");
         return -2;
     }
-    next->phase = get_u32(buf + 24);
+    next->phase = get_u32(buf + SINS_STATE_AT_PHASE);
     next->params = m->params;
-    next->params.mode = (int)get_u32(buf + 32);
-    next->params.vertical_channel = (int)get_u32(buf + 36);
-    next->params.seed = (int)get_u32(buf + 40);
-    next->params.noise_enabled = (int)get_u32(buf + 44);
-    for (vr = 1; vr <= SINS_N_REAL_PARAMS; ++vr) {
-        *sins_real_parameter(&next->params, vr) = get_f64(buf + 48 + 8 * (vr - 1));
+    for (i = 0; i < SINS_N_INTEGER_PARAMS; ++i) {
+        const unsigned vr = sins_integer_vrs[i];
+        *sins_int_parameter(&next->params, vr, sins_parameters[vr].type) =
+            (int)get_u32(buf + SINS_STATE_AT_INTEGERS + 4 * i);
+    }
+    for (i = 0; i < SINS_N_REAL_PARAMS; ++i) {
+        *sins_real_parameter(&next->params, sins_real_vrs[i]) =
+            get_f64(buf + SINS_STATE_AT_REALS + 8 * i);
     }
     for (i = 0; i < SINS_N_INPUT_VARS; ++i) {
-        next->inputs[i] = get_f64(buf + 280 + 8 * i);
+        next->inputs[i] = get_f64(buf + SINS_STATE_AT_INPUTS + 8 * i);
     }
     next->has_run = n > 0;
     if (next->has_run) {
@@ -210,7 +215,7 @@ int sins_state_read(SinsModel *m, const unsigned char *buf, size_t size, char *m
         }
         {
             double origin[SINS_MAX_STATES * SINS_MAX_STATES];
-            const double block_step = get_f64(buf + 448);
+            const double block_step = get_f64(buf + SINS_STATE_AT_BLOCK_STEP);
             const SinsDiscretisation *block = NULL;
             for (i = 0; i < n * n; ++i) {
                 origin[i] = get_f64(buf + SINS_STATE_HEADER + 8 * (n + i));
@@ -220,14 +225,15 @@ int sins_state_read(SinsModel *m, const unsigned char *buf, size_t size, char *m
                 sins_release(next);
                 return fail(msg, msg_size, "state's step size cannot be discretised");
             }
-            sins_covariance_restore(&next->run.covariance, origin, (int)get_u64(buf + 464),
-                                    get_f64(buf + 456), block);
+            sins_covariance_restore(&next->run.covariance, origin,
+                                    (int)get_u64(buf + SINS_STATE_AT_BLOCK_OFFSET),
+                                    get_f64(buf + SINS_STATE_AT_LAST_STEP), block);
         }
-        next->run.time = get_f64(buf + 376);
-        next->run.steps = get_u64(buf + 384);
-        sins_normals_seek(&next->run.normals, get_u64(buf + 392));
+        next->run.time = get_f64(buf + SINS_STATE_AT_TIME);
+        next->run.steps = get_u64(buf + SINS_STATE_AT_STEPS);
+        sins_normals_seek(&next->run.normals, get_u64(buf + SINS_STATE_AT_NORMALS));
         for (i = 0; i < SINS_N_INPUTS; ++i) {
-            ext[i] = get_f64(buf + 400 + 8 * i);
+            ext[i] = get_f64(buf + SINS_STATE_AT_EXTERNAL + 8 * i);
         }
         sins_stepper_set_external(&next->run, ext);
     }

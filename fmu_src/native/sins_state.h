@@ -39,7 +39,7 @@
 #include "sins_variables.h"
 
 #define SINS_STATE_VERSION 3u
-#define SINS_STATE_HEADER 472u
+/* SINS_STATE_HEADER and the SINS_STATE_AT_* offsets of the fields above: sins_interface.h */
 
 typedef struct {
     uint32_t phase;

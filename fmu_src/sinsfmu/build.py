@@ -31,6 +31,7 @@ _BUNDLED = (
     "pythonfmu_exit.py",
     "philox.py",
     "stepper.py",
+    "units.py",
     "variables.py",
     "model_description.py",
     SLAVE_SCRIPT,

@@ -47,6 +47,7 @@ CORE_SOURCES = (
     "sins_expm.c",
     "sins_kernels.c",
     "sins_philox.c",
+    "sins_interface.c",
     "sins_params.c",
     "sins_model.c",
     "sins_discretize.c",
@@ -66,6 +67,7 @@ HEADERS = (
     "sins_kernels.h",
     "sins_kernels_body.h",
     "sins_philox.h",
+    "sins_interface.h",
     "sins_params.h",
     "sins_model.h",
     "sins_discretize.h",
@@ -207,7 +209,15 @@ def _fmu_path(dest: Path | str | None, name: str) -> Path:
 
 
 def _fmu_binary(sources: tuple[str, ...], tmp: Path) -> Path:
-    """The FMU's shared library from ``sources`` (names in NATIVE_DIR), built in ``tmp``."""
+    """The FMU's shared library from ``sources`` (names in NATIVE_DIR), built in ``tmp``.
+
+    The generated C interface is rewritten first when the tables changed
+    (:mod:`sinsfmu.codegen`), so a build never compiles a stale one.
+    """
+    from .codegen import write
+
+    for path in write(NATIVE_DIR):
+        print(f"note: regenerated {path.name} from the parameter table", file=sys.stderr)
     library = tmp / f"{MODEL_IDENTIFIER}.so"
     return compile_shared([NATIVE_DIR / s for s in sources], library, [NATIVE_DIR, fmi_headers()])
 

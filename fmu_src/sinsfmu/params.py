@@ -1,16 +1,25 @@
-"""Parameters of the SINS error model, named exactly as the FMU's variables.
+"""Parameters of the SINS error model, named exactly as the FMU's variables, and their
+declared ranges: the one table every interface is derived from.
 
 The attribute path of every field is the FMU variable name (DESIGN 4): ``params.gyro.arw`` is
 ``gyro.arw``, ``params.init.attitude_error.north`` is ``init.attitude_error.north``. That makes
 the FMU slave, the CLI's ``--set NAME=VALUE`` and the library share one mapping, with no
 table of aliases to drift. All values are SI (rad, m, s); see :mod:`sinsfmu.units` for
 datasheet conversions.
+
+Each field is declared with :func:`parameter` (or :func:`per_axis`): default, unit, display
+unit, allowed range and why, description, and the model concept it feeds (``gyro.arw`` and
+``accel.vrw`` are both the sensor's ``white_noise``). From these declarations come
+:func:`validate`, the FMU variable table (:mod:`sinsfmu.variables`), the three
+modelDescriptions, and the C header the native core reads (:mod:`sinsfmu.codegen`: the
+parameter struct, value references, defaults, ranges and validation messages).
 """
 
 from __future__ import annotations
 
 import math
 import numbers
+from collections.abc import Iterator
 from dataclasses import dataclass, field, fields, is_dataclass, replace
 from typing import Any
 
@@ -34,6 +43,61 @@ VERTICAL_CHANNELS = {
 
 SEED_MAX = 2**31 - 1
 """Largest ``seed``: the FMI 2.0 Integer is a signed 32-bit value."""
+
+_AXIS_WORDS = {"x": "x (north)", "y": "y (east)", "z": "z (down)"}
+
+
+# -- the declaration of one parameter -----------------------------------------------------
+@dataclass(frozen=True)
+class Declared:
+    """What :func:`parameter` records about a field (see :class:`ParameterSpec`)."""
+
+    unit: str | None
+    display: str | None
+    low: float | None
+    high: float | None
+    description: str
+    why: str
+    concept: str | None
+    choices: dict[int, str] | None
+    range_text: str | None
+
+
+def parameter(
+    default: Any,
+    description: str,
+    *,
+    unit: str | None = None,
+    display: str | None = None,
+    low: float | None = None,
+    high: float | None = None,
+    why: str = "",
+    concept: str | None = None,
+    choices: dict[int, str] | None = None,
+    range_text: str | None = None,
+) -> Any:
+    """A dataclass field that is one FMU parameter.
+
+    ``low`` .. ``high`` is the allowed closed range (FMI ``min``/``max``; SI), ``why`` says
+    why it is physical; ``choices`` lists the values of an enumerating Integer (its range is
+    their span). ``concept`` is the model's name for the quantity when the FMU's name is a
+    sensor-specific spelling (``arw`` -> ``white_noise``); the C struct field uses it.
+    ``range_text`` replaces the generated "[low, high] unit" text (for ranges like pi/2).
+    """
+    if choices is not None:
+        low, high = min(choices), max(choices)
+    info = Declared(unit, display, low, high, description, why, concept, choices, range_text)
+    return field(default=default, metadata={"sinsfmu": info})
+
+
+def per_axis(factory: type, description: str, **kwargs: Any) -> Any:
+    """A field of three parameters (``Axes`` x y z or ``NED`` north east down).
+
+    ``description`` may contain ``{axis}`` (the axis name) and ``{axis_word}`` ("x (north)").
+    Other arguments as for :func:`parameter`; they hold for each axis.
+    """
+    spec = parameter(None, description, **kwargs)
+    return field(default_factory=factory, metadata=spec.metadata)
 
 
 @dataclass
@@ -60,6 +124,13 @@ class NED:
         return (self.north, self.east, self.down)
 
 
+_TAU_WHY = (
+    "below 1 s a Gauss-Markov bias is white noise at the steps hosts take (put it in the "
+    "white-noise density); the exact discretisation needs h/tau < ~700 (exp(h/tau) overflows), "
+    "so 1 s allows steps up to ~11 min; 1e9 s (32 years) is a constant bias"
+)
+
+
 @dataclass
 class GyroErrors:
     """Gyro error sources, identical on the three axes except the known bias.
@@ -68,7 +139,7 @@ class GyroErrors:
     ----------
     arw
         Angle random walk, white rate noise density [rad/s^0.5]; the integral of the noise
-        over t has variance ``arw**2 * t``.
+        over t has variance ``arw**2 * t``. The model's ``white_noise``.
     turn_on_bias_sigma
         Run-to-run bias, a random constant per run (the paper's sigma_syst) [rad/s].
     markov_bias_sigma
@@ -76,24 +147,77 @@ class GyroErrors:
     markov_bias_time
         Correlation time of the Gauss-Markov bias [s].
     rate_random_walk
-        Rate random walk density; the bias wanders with variance ``rrw**2 * t`` [rad/s^1.5].
+        Rate random walk density; the bias wanders with variance ``rrw**2 * t``
+        [rad/s^1.5]. The model's ``random_walk``.
     bias
         Known constant bias per axis (the paper's dw_s) [rad/s].
     """
 
-    arw: float = 8.727e-4
-    turn_on_bias_sigma: float = 0.0
-    markov_bias_sigma: float = 0.0
-    markov_bias_time: float = 100.0
-    rate_random_walk: float = 0.0
-    bias: Axes = field(default_factory=Axes)
+    arw: float = parameter(
+        8.727e-4,
+        "Gyro angle random walk, white rate noise density [rad/s0.5]",
+        unit="rad/s0.5",
+        display="deg/h0.5",
+        low=0.0,
+        high=0.1,
+        concept="white_noise",
+        why="0.1 rad/s0.5 = 344 deg/h0.5, 100x the paper's MEMS gyro; P grows as arw^2 t, "
+        "so it stays finite for any run a double can time",
+    )
+    turn_on_bias_sigma: float = parameter(
+        0.0,
+        "Gyro turn-on bias 1-sigma, random constant per run [rad/s]",
+        unit="rad/s",
+        display="deg/h",
+        low=0.0,
+        high=1.0,
+        why="1 rad/s = 57 deg/s, above any gyro's turn-on bias (MEMS: a few deg/s)",
+    )
+    markov_bias_sigma: float = parameter(
+        0.0,
+        "Gyro Gauss-Markov bias steady-state 1-sigma [rad/s]",
+        unit="rad/s",
+        display="deg/h",
+        low=0.0,
+        high=1.0,
+        why="as turn_on_bias_sigma",
+    )
+    markov_bias_time: float = parameter(
+        100.0,
+        "Gyro Gauss-Markov bias correlation time, > 0 [s]",
+        unit="s",
+        low=1.0,
+        high=1e9,
+        why=_TAU_WHY,
+    )
+    rate_random_walk: float = parameter(
+        0.0,
+        "Gyro rate random walk density [rad/s1.5]",
+        unit="rad/s1.5",
+        display="deg/h1.5",
+        low=0.0,
+        high=0.01,
+        concept="random_walk",
+        why="0.01 rad/s1.5 = 2063 deg/h1.5, 50x a consumer MEMS gyro",
+    )
+    bias: Axes = per_axis(
+        Axes,
+        "Gyro known constant bias, axis {axis_word} [rad/s]",
+        unit="rad/s",
+        display="deg/h",
+        low=-1.0,
+        high=1.0,
+        why="+-57 deg/s, as turn_on_bias_sigma",
+    )
 
     @property
     def white_noise(self) -> float:
+        """The white-noise density (``arw``) [rad/s^0.5]."""
         return self.arw
 
     @property
-    def random_walk_density(self) -> float:
+    def random_walk(self) -> float:
+        """The bias random-walk density (``rate_random_walk``) [rad/s^1.5]."""
         return self.rate_random_walk
 
 
@@ -104,7 +228,8 @@ class AccelErrors:
     Attributes
     ----------
     vrw
-        Velocity random walk, white specific-force noise density [m/s^1.5].
+        Velocity random walk, white specific-force noise density [m/s^1.5]. The model's
+        ``white_noise``.
     turn_on_bias_sigma
         Run-to-run bias, a random constant per run [m/s^2].
     markov_bias_sigma
@@ -117,38 +242,133 @@ class AccelErrors:
         Known constant bias per axis (the paper's da_s) [m/s^2].
     """
 
-    vrw: float = 1.1e-3
-    turn_on_bias_sigma: float = 0.0
-    markov_bias_sigma: float = 0.0
-    markov_bias_time: float = 100.0
-    random_walk: float = 0.0
-    bias: Axes = field(default_factory=Axes)
+    vrw: float = parameter(
+        1.1e-3,
+        "Accelerometer velocity random walk, white noise density [m/s1.5]",
+        unit="m/s1.5",
+        display="m/s/h0.5",
+        low=0.0,
+        high=1.0,
+        concept="white_noise",
+        why="1 m/s1.5 = 0.1 g/sqrt(Hz), 900x the paper's ADIS16003",
+    )
+    turn_on_bias_sigma: float = parameter(
+        0.0,
+        "Accelerometer turn-on bias 1-sigma, random constant per run [m/s2]",
+        unit="m/s2",
+        display="ug",
+        low=0.0,
+        high=10.0,
+        why="10 m/s2 = 1 g: no accelerometer that works has a larger bias",
+    )
+    markov_bias_sigma: float = parameter(
+        0.0,
+        "Accelerometer Gauss-Markov bias steady-state 1-sigma [m/s2]",
+        unit="m/s2",
+        display="ug",
+        low=0.0,
+        high=10.0,
+        why="as turn_on_bias_sigma",
+    )
+    markov_bias_time: float = parameter(
+        100.0,
+        "Accelerometer Gauss-Markov bias correlation time, > 0 [s]",
+        unit="s",
+        low=1.0,
+        high=1e9,
+        why=_TAU_WHY,
+    )
+    random_walk: float = parameter(
+        0.0,
+        "Accelerometer bias random walk density [m/s2.5]",
+        unit="m/s2.5",
+        display="ug/h0.5",
+        low=0.0,
+        high=0.1,
+        concept="random_walk",
+        why="0.1 m/s2.5 = 0.6 g/h0.5, far above any accelerometer",
+    )
+    bias: Axes = per_axis(
+        Axes,
+        "Accelerometer known constant bias, axis {axis_word} [m/s2]",
+        unit="m/s2",
+        display="ug",
+        low=-10.0,
+        high=10.0,
+        why="+-1 g, as turn_on_bias_sigma",
+    )
 
     @property
     def white_noise(self) -> float:
+        """The white-noise density (``vrw``) [m/s^1.5]."""
         return self.vrw
 
-    @property
-    def random_walk_density(self) -> float:
-        return self.random_walk
+
+_ATTITUDE_WHY = "the phi-angle model is linear in small angles; 1 rad is far beyond its validity"
 
 
 @dataclass
 class InitialErrors:
     """Deterministic errors at t = 0: attitude phi [rad], velocity [m/s], position [m]."""
 
-    attitude_error: NED = field(default_factory=NED)
-    velocity_error: NED = field(default_factory=NED)
-    position_error: NED = field(default_factory=NED)
+    attitude_error: NED = per_axis(
+        NED,
+        "Initial attitude error phi, {axis} [rad]",
+        unit="rad",
+        display="deg",
+        low=-1.0,
+        high=1.0,
+        why=_ATTITUDE_WHY,
+    )
+    velocity_error: NED = per_axis(
+        NED,
+        "Initial velocity error, {axis} [m/s]",
+        unit="m/s",
+        low=-1e4,
+        high=1e4,
+        why="10 km/s: above orbital speed",
+    )
+    position_error: NED = per_axis(
+        NED,
+        "Initial position error, {axis} [m]",
+        unit="m",
+        low=-1e7,
+        high=1e7,
+        why="10000 km: a quarter of the Earth's circumference",
+    )
 
 
 @dataclass
 class Earth:
     """Earth constants: gravity ``g`` [m/s^2], ``radius`` [m], rotation ``rate`` [rad/s]."""
 
-    g: float = 9.81
-    radius: float = 6371000.0
-    rate: float = 7.292115e-5
+    g: float = parameter(
+        9.81,
+        "Gravity magnitude, > 0 [m/s2]",
+        unit="m/s2",
+        low=0.1,
+        high=100.0,
+        why="from a small moon (Ceres 0.28) to above Jupiter (24.8); sqrt(g/R) is the "
+        "Schuler frequency, so g > 0",
+    )
+    radius: float = parameter(
+        6371000.0,
+        "Earth radius, > 0 [m]",
+        unit="m",
+        display="km",
+        low=1e5,
+        high=1e8,
+        why="100 km (a small moon) to 100000 km (above Jupiter); 1/R enters F",
+    )
+    rate: float = parameter(
+        7.292115e-5,
+        "Earth rotation rate [rad/s]",
+        unit="rad/s",
+        display="deg/h",
+        low=0.0,
+        high=1e-3,
+        why="1e-3 rad/s is a 1.7 h day, faster than any planet (Jupiter: 1.76e-4 rad/s)",
+    )
 
 
 @dataclass
@@ -176,15 +396,46 @@ class SinsParameters:
         biases, inputs and initial errors, while P and the sigma outputs are unchanged.
     """
 
-    mode: int = SCHULER
+    mode: int = parameter(
+        SCHULER,
+        "Model: 1 = schuler (the paper's decoupled channels), "
+        "2 = earth_rate (Earth-rate and Coriolis coupling at latitude)",
+        choices=MODES,
+        why="the two models there are",
+    )
     gyro: GyroErrors = field(default_factory=GyroErrors)
     accel: AccelErrors = field(default_factory=AccelErrors)
     init: InitialErrors = field(default_factory=InitialErrors)
     earth: Earth = field(default_factory=Earth)
-    latitude: float = 0.9599
-    vertical_channel: int = VERTICAL_INTEGRATE
-    seed: int = 1
-    noise_enabled: bool = True
+    latitude: float = parameter(
+        0.9599,
+        "Latitude, |latitude| < 90 deg in earth_rate mode [rad]",
+        unit="rad",
+        display="deg",
+        low=-math.pi / 2,
+        high=math.pi / 2,
+        range_text="[-pi/2, pi/2] rad",
+        why="a latitude; tan(latitude) enters F in earth_rate mode, so |latitude| < pi/2 there",
+    )
+    vertical_channel: int = parameter(
+        VERTICAL_INTEGRATE,
+        "Vertical channel: 0 = integrate (no gravity feedback), 1 = inertial "
+        "(2g/R feedback, unstable), 2 = aided (vertical errors held at 0)",
+        choices=VERTICAL_CHANNELS,
+        why="the three treatments there are",
+    )
+    seed: int = parameter(
+        1,
+        "Key of the run's Philox4x64-10 random stream",
+        low=0,
+        high=SEED_MAX,
+        why="the non-negative FMI 2.0 Integers",
+    )
+    noise_enabled: bool = parameter(
+        True,
+        "Draw the random error sources; false gives the deterministic response "
+        "(sigma outputs unchanged)",
+    )
 
     # -- flat access by FMU variable name -------------------------------------------------
     def get(self, name: str) -> Any:
@@ -245,76 +496,142 @@ def _flatten(obj: Any, prefix: str) -> list[tuple[str, Any]]:
     return items
 
 
+# -- the flat parameter table ------------------------------------------------------------
+@dataclass(frozen=True)
+class ParameterSpec:
+    """One FMU parameter as declared, flattened (one entry per axis).
+
+    ``type`` is ``Real``, ``Integer`` or ``Boolean``; ``low`` .. ``high`` the closed allowed
+    range (None: unbounded; Booleans have none); ``allowed`` the text validation messages use
+    ("a finite number in [0, 0.1] rad/s0.5"); ``c_path`` the member of the C ``SinsParams``
+    (``gyro.white_noise``, ``init.attitude_error[0]``).
+    """
+
+    name: str
+    type: str
+    start: float | int | bool
+    unit: str | None
+    display: str | None
+    low: float | None
+    high: float | None
+    description: str
+    why: str
+    allowed: str
+    c_path: str
+
+
+def bound_text(value: float) -> str:
+    """A range bound as text: the shortest form that reads back as the same number."""
+    if float(value).is_integer() and abs(value) < 1e6:
+        return str(int(value))
+    text = f"{value:g}"
+    return text if float(text) == value else repr(float(value))
+
+
+def _allowed(kind: str, info: Declared) -> str:
+    if kind == "Boolean":
+        return "a Boolean"
+    if info.choices is not None:
+        return "one of " + ", ".join(f"{k} = {v}" for k, v in info.choices.items())
+    assert info.low is not None and info.high is not None, "every number has a declared range"
+    if kind == "Integer":
+        return f"an integer in {int(info.low)} .. {int(info.high)}"
+    text = info.range_text or f"[{bound_text(info.low)}, {bound_text(info.high)}] {info.unit}"
+    return f"a finite number in {text}"
+
+
+def _type_of(value: Any) -> str:
+    return "Boolean" if isinstance(value, bool) else "Integer" if isinstance(value, int) else "Real"
+
+
+def _specs(obj: Any, prefix: str, c_prefix: str) -> Iterator[ParameterSpec]:
+    for f in fields(obj):
+        value = getattr(obj, f.name)
+        info: Declared | None = f.metadata.get("sinsfmu")
+        name = f"{prefix}{f.name}"
+        c_name = f"{c_prefix}{info.concept if info and info.concept else f.name}"
+        if info is None:  # a group: gyro, accel, init, earth
+            yield from _specs(value, name + ".", c_name + ".")
+        elif is_dataclass(value):  # per axis
+            for k, axis in enumerate(fields(value)):
+                start = getattr(value, axis.name)
+                text = info.description.format(
+                    axis=axis.name, axis_word=_AXIS_WORDS.get(axis.name, axis.name)
+                )
+                yield ParameterSpec(
+                    f"{name}.{axis.name}",
+                    _type_of(start),
+                    start,
+                    info.unit,
+                    info.display,
+                    info.low,
+                    info.high,
+                    text,
+                    info.why,
+                    _allowed(_type_of(start), info),
+                    f"{c_name}[{k}]",
+                )
+        else:
+            kind = _type_of(value)
+            yield ParameterSpec(
+                name,
+                kind,
+                value,
+                info.unit,
+                info.display,
+                info.low,
+                info.high,
+                info.description,
+                info.why,
+                _allowed(kind, info),
+                c_name,
+            )
+
+
+PARAMETER_SPECS: tuple[ParameterSpec, ...] = tuple(_specs(SinsParameters(), "", ""))
+"""Every parameter in declaration order (= value-reference order, from 0)."""
+SPEC_BY_NAME: dict[str, ParameterSpec] = {p.name: p for p in PARAMETER_SPECS}
+
+
 # -- validation ---------------------------------------------------------------------------
-def _finite(name: str, value: Any, unit: str) -> float:
-    try:
-        number = float(value)
-    except (TypeError, ValueError):
-        raise ValueError(f"{name} must be a finite number [{unit}], got {value!r}") from None
-    if not math.isfinite(number):
-        raise ValueError(f"{name} must be a finite number [{unit}], got {value!r}")
-    return number
+def check_parameter(spec: ParameterSpec, value: Any) -> str | None:
+    """The message for ``value`` outside ``spec``'s declared range, or None if allowed."""
+    ok: bool
+    shown = repr(value)
+    if spec.type == "Boolean":
+        ok = isinstance(value, (bool, numbers.Integral)) and value in (0, 1)
+    elif spec.type == "Integer":
+        ok = (
+            not isinstance(value, bool)
+            and isinstance(value, numbers.Integral)
+            and spec.low is not None
+            and spec.high is not None
+            and spec.low <= int(value) <= spec.high
+        )
+    else:
+        try:
+            number = float(value)
+        except (TypeError, ValueError):
+            number = math.nan
+        else:
+            shown = repr(number)
+        ok = spec.low is not None and spec.high is not None and spec.low <= number <= spec.high
+    return None if ok else f"{spec.name} must be {spec.allowed}, got {shown}"
 
 
-def _non_negative(name: str, value: Any, unit: str) -> None:
-    number = _finite(name, value, unit)
-    if number < 0.0:
-        raise ValueError(f"{name} must be >= 0 [{unit}] (finite), got {value!r}")
-
-
-def _positive(name: str, value: Any, unit: str) -> None:
-    number = _finite(name, value, unit)
-    if number <= 0.0:
-        raise ValueError(f"{name} must be > 0 [{unit}] (finite), got {value!r}")
-
-
-def _choice(name: str, value: Any, allowed: dict[int, str]) -> None:
-    if isinstance(value, bool) or not isinstance(value, numbers.Integral) or value not in allowed:
-        options = ", ".join(f"{k} = {v}" for k, v in allowed.items())
-        raise ValueError(f"{name} must be one of {options}; got {value!r}")
+LATITUDE_EARTH_RATE = (
+    "latitude must satisfy |latitude| < pi/2 rad (90 deg) in earth_rate mode, got {value}"
+)
+"""The one rule across parameters: tan(latitude) enters F in earth_rate mode."""
 
 
 def validate(params: SinsParameters) -> None:
-    """Check every parameter; raise ``ValueError`` naming the first bad one and its range."""
-    _choice("mode", params.mode, MODES)
-    _choice("vertical_channel", params.vertical_channel, VERTICAL_CHANNELS)
-    for sensor, white, white_unit, rate_unit, rw, rw_unit in (
-        ("gyro", "arw", "rad/s0.5", "rad/s", "rate_random_walk", "rad/s1.5"),
-        ("accel", "vrw", "m/s1.5", "m/s2", "random_walk", "m/s2.5"),
-    ):
-        group = getattr(params, sensor)
-        _non_negative(f"{sensor}.{white}", getattr(group, white), white_unit)
-        _non_negative(f"{sensor}.turn_on_bias_sigma", group.turn_on_bias_sigma, rate_unit)
-        _non_negative(f"{sensor}.markov_bias_sigma", group.markov_bias_sigma, rate_unit)
-        _positive(f"{sensor}.markov_bias_time", group.markov_bias_time, "s")
-        _non_negative(f"{sensor}.{rw}", getattr(group, rw), rw_unit)
-        for axis in ("x", "y", "z"):
-            _finite(f"{sensor}.bias.{axis}", getattr(group.bias, axis), rate_unit)
-    for kind, unit in (
-        ("attitude_error", "rad"),
-        ("velocity_error", "m/s"),
-        ("position_error", "m"),
-    ):
-        for axis in ("north", "east", "down"):
-            _finite(f"init.{kind}.{axis}", getattr(getattr(params.init, kind), axis), unit)
-    _positive("earth.g", params.earth.g, "m/s2")
-    _positive("earth.radius", params.earth.radius, "m")
-    _non_negative("earth.rate", params.earth.rate, "rad/s")
-    latitude = _finite("latitude", params.latitude, "rad")
-    limit = math.pi / 2
-    if params.mode == EARTH_RATE and not abs(latitude) < limit:
-        raise ValueError(
-            f"latitude must satisfy |latitude| < pi/2 rad (90 deg) in earth_rate mode, "
-            f"got {params.latitude!r}"
-        )
-    if abs(latitude) > limit:
-        raise ValueError(f"latitude must satisfy |latitude| <= pi/2 rad, got {latitude!r}")
-    seed = params.seed
-    if (
-        isinstance(seed, bool)
-        or not isinstance(seed, numbers.Integral)
-        or not 0 <= seed <= SEED_MAX
-    ):
-        raise ValueError(f"seed must be an integer in 0 .. {SEED_MAX}, got {seed!r}")
-    if not isinstance(params.noise_enabled, (bool, numbers.Integral)):
-        raise ValueError(f"noise_enabled must be a Boolean, got {params.noise_enabled!r}")
+    """Check every parameter against its declared range, in value-reference order, then the
+    earth_rate latitude rule; raise ``ValueError`` naming the first bad one and its range."""
+    for spec in PARAMETER_SPECS:
+        message = check_parameter(spec, params.get(spec.name))
+        if message is not None:
+            raise ValueError(message)
+    latitude = float(params.latitude)
+    if params.mode == EARTH_RATE and not abs(latitude) < math.pi / 2:
+        raise ValueError(LATITUDE_EARTH_RATE.format(value=repr(latitude)))

@@ -177,14 +177,12 @@ class SinsErrors(Fmi2Slave):
             self._error(f"exitInitializationMode: {self._init_error}; doStep will fail")
 
     def _apply_inputs(self) -> None:
-        # Inputs in table order: gyro bias x y z, gyro noise x y z, accel bias, accel noise.
+        # Each input adds to its sensor error (the table's Variable.target).
         v = self._inputs
         if not math.isfinite(sum(v)):
             bad = next(k for k, value in enumerate(v) if not math.isfinite(value))
             raise ValueError(f"input {self._input_names[bad]} = {v[bad]!r}: inputs must be finite")
-        self._stepper.set_external(
-            [v[0] + v[3], v[1] + v[4], v[2] + v[5], v[6] + v[9], v[7] + v[10], v[8] + v[11]]
-        )
+        self._stepper.set_external(self._variables.external_errors(v))
         self._applied_inputs = list(v)
 
     def do_step(self, current_time: float, step_size: float) -> bool:

@@ -14,6 +14,7 @@ from __future__ import annotations
 
 import math
 import re
+from dataclasses import dataclass
 
 STANDARD_GRAVITY = 9.80665
 """Standard gravity [m/s^2], the datasheet 'g'."""
@@ -24,6 +25,9 @@ HOUR = 3600.0
 """One hour [s]."""
 SQRT_HOUR = 60.0
 """sqrt(1 h) [s^0.5]."""
+
+RAD_TO_DEG = 180.0 / math.pi
+"""Degrees per radian (display-unit factor)."""
 
 # Angle random walk (gyro white noise) -> rad/s^0.5
 DEG_PER_SQRT_H = DEG / SQRT_HOUR
@@ -48,6 +52,61 @@ MICRO_G = 1e-6 * STANDARD_GRAVITY
 MICRO_G_PER_SQRT_H = MICRO_G / SQRT_HOUR
 MICRO_G_PER_SQRT_S = MICRO_G
 
+
+# -- the FMU's units (UnitDefinitions of the modelDescriptions) ---------------------------
+@dataclass(frozen=True)
+class DisplayUnit:
+    """A display unit: ``display_value = factor * value + offset`` (FMI 2.0)."""
+
+    name: str
+    factor: float
+    offset: float = 0.0
+
+
+@dataclass(frozen=True)
+class Unit:
+    """An FMI unit with its SI base-unit exponents (empty for fractional powers)."""
+
+    name: str
+    base: dict[str, int]
+    display: tuple[DisplayUnit, ...] = ()
+
+
+UNITS: dict[str, Unit] = {
+    u.name: u
+    for u in (
+        Unit("rad", {"rad": 1}, (DisplayUnit("deg", RAD_TO_DEG),)),
+        Unit(
+            "rad/s",
+            {"rad": 1, "s": -1},
+            (DisplayUnit("deg/h", RAD_TO_DEG * HOUR), DisplayUnit("deg/s", RAD_TO_DEG)),
+        ),
+        # Fractional powers of s have no FMI 2.0 BaseUnit (integer exponents only).
+        Unit(
+            "rad/s0.5",
+            {},
+            (DisplayUnit("deg/h0.5", RAD_TO_DEG * SQRT_HOUR), DisplayUnit("deg/s0.5", RAD_TO_DEG)),
+        ),
+        Unit("rad/s1.5", {}, (DisplayUnit("deg/h1.5", RAD_TO_DEG * HOUR**1.5),)),
+        Unit(
+            "m/s2",
+            {"m": 1, "s": -2},
+            (DisplayUnit("ug", 1e6 / STANDARD_GRAVITY), DisplayUnit("mg", 1e3 / STANDARD_GRAVITY)),
+        ),
+        Unit(
+            "m/s1.5",
+            {},
+            (DisplayUnit("m/s/h0.5", SQRT_HOUR), DisplayUnit("ug/Hz0.5", 1e6 / STANDARD_GRAVITY)),
+        ),
+        Unit("m/s2.5", {}, (DisplayUnit("ug/h0.5", 1e6 / STANDARD_GRAVITY * SQRT_HOUR),)),
+        Unit("m/s", {"m": 1, "s": -1}, (DisplayUnit("km/h", 3.6),)),
+        Unit("m", {"m": 1}, (DisplayUnit("km", 1e-3),)),
+        Unit("s", {"s": 1}, (DisplayUnit("min", 1.0 / 60.0), DisplayUnit("h", 1.0 / HOUR))),
+    )
+}
+"""Every unit an FMU variable uses, with its display units, by FMI name."""
+
+# -- datasheet spellings accepted by to_si --------------------------------------------------
 _UNITS: dict[str, tuple[float, str]] = {
     # spelling: (SI value of one unit, the SI unit in the FMU's spelling)
     # angle
