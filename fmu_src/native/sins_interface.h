@@ -133,8 +133,8 @@ enum {
     SINS_SOURCE_TURN_ON_BIAS,
     SINS_SOURCE_MARKOV_BIAS,
     SINS_SOURCE_RANDOM_WALK,
-    SINS_N_SOURCES
 };
+#define SINS_N_SOURCES 3 /* a macro: array sizes in #if follow it */
 
 /* Serialized FMU state: byte offset of each header field (codegen.state_layout). */
 #define SINS_STATE_AT_MAGIC 0u /* 16 bytes: magic "SinsErrorsNative" (no terminator) */

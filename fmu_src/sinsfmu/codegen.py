@@ -190,8 +190,8 @@ def header_text() -> str:
         f"#define SINS_N_AXES {len(AXES)}",
         "enum {",
         *[f"    SINS_SOURCE_{_macro(s)}," for s in SOURCES],
-        "    SINS_N_SOURCES",
         "};",
+        f"#define SINS_N_SOURCES {len(SOURCES)} /* a macro: array sizes in #if follow it */",
         "",
         "/* Serialized FMU state: byte offset of each header field (codegen.state_layout). */",
     ]
