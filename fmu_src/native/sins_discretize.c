@@ -69,11 +69,11 @@ static double transition_entry(int n, const SinsDiscretisation *d, int i, int k)
     return d->sqrt_qd[i * n + (k - n - SINS_N_INPUTS)];
 }
 
-/* The class (sins_kernels.h) of the row-group range [first, last]. */
+/* The class (sins_kernels.h) of the row-group range [first, last]: ranges ordered by first,
+ * then last; the ranges starting before group f number f G - f (f - 1) / 2. */
 static int sample_class(int first, int last)
 {
-    static const int first_class[SINS_ROW_GROUPS] = {0, 4, 7, 9};
-    return first_class[first] + (last - first);
+    return first * SINS_ROW_GROUPS - first * (first - 1) / 2 + (last - first);
 }
 
 /* [Phi Gamma S] into d->sample: the nonzero columns by class, [Phi Gamma] first in each. */

@@ -17,12 +17,14 @@
 #include "sins_memory.h"
 #include "sins_model.h"
 
-#define SINS_PADDED 32 /* >= SINS_MAX_STATES, a multiple of every vector width */
+/* SINS_MAX_STATES rounded up to whole row groups (a multiple of every vector width) */
+#define SINS_PADDED ((SINS_MAX_STATES + SINS_ROW_GROUP - 1) / SINS_ROW_GROUP * SINS_ROW_GROUP)
 #define SINS_BLOCK 128 /* steps per covariance block (sins_covariance.h) */
 
 #define SINS_ROW_GROUP 8                             /* rows of a column stored together */
-#define SINS_ROW_GROUPS (SINS_PADDED / SINS_ROW_GROUP) /* 4 */
-#define SINS_SAMPLE_CLASSES 10 /* row-group ranges [first, last], 0 <= first <= last < 4 */
+#define SINS_ROW_GROUPS (SINS_PADDED / SINS_ROW_GROUP) /* 4 for 27 states */
+/* row-group ranges [first, last], 0 <= first <= last < SINS_ROW_GROUPS (10 for 4 groups) */
+#define SINS_SAMPLE_CLASSES (SINS_ROW_GROUPS * (SINS_ROW_GROUPS + 1) / 2)
 #define SINS_SAMPLE_COLUMNS (2 * SINS_MAX_STATES + SINS_N_INPUTS)
 
 /* The sample step's matrix [Phi Gamma S] by columns, each column stored only over the

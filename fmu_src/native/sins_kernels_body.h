@@ -66,6 +66,7 @@ static void SINS_KERNEL(sample)(const SinsSampleColumns *restrict m, int with_no
 #define SAMPLE_CLASS(q, first, last)                                                         \
     SINS_KERNEL(sample_class)(first, last, with_noise ? m->count[q] : m->mean_count[q],     \
                               m->data + m->data_start[q], m->source + m->start[q], v, acc)
+#if SINS_ROW_GROUPS == 4 /* up to 32 states: the ten ranges spelled out, each call constant */
     SAMPLE_CLASS(0, 0, 0);
     SAMPLE_CLASS(1, 0, 1);
     SAMPLE_CLASS(2, 0, 2);
@@ -76,6 +77,17 @@ static void SINS_KERNEL(sample)(const SinsSampleColumns *restrict m, int with_no
     SAMPLE_CLASS(7, 2, 2);
     SAMPLE_CLASS(8, 2, 3);
     SAMPLE_CLASS(9, 3, 3);
+#else /* a larger model (another error source): every range, in class order */
+    {
+        int q = 0, first, last;
+        for (first = 0; first < SINS_ROW_GROUPS; ++first) {
+            for (last = first; last < SINS_ROW_GROUPS; ++last) {
+                SAMPLE_CLASS(q, first, last);
+                ++q;
+            }
+        }
+    }
+#endif
 #undef SAMPLE_CLASS
     for (set = 1; set < SETS; ++set) {
         for (g = 0; g < GROUPS; ++g) {
