@@ -54,20 +54,21 @@ EDITS: dict[str, list[tuple[str, str]]] = {
     # (anchor, text inserted before it)
     "fmu_src/sinsfmu/params.py": [
         (
-            '    @property\n    def white_noise(self) -> float:\n        """The white-noise density '
-            "(``arw``)",
+            "    @property\n    def white_noise(self) -> float:\n"
+            '        """The white-noise density (``arw``)',
             _sensor_fields("Gyro", "rad/s", 1.0),
         ),
         (
-            '    @property\n    def white_noise(self) -> float:\n        """The white-noise density '
-            "(``vrw``)",
+            "    @property\n    def white_noise(self) -> float:\n"
+            '        """The white-noise density (``vrw``)',
             _sensor_fields("Accelerometer", "m/s2", 10.0),
         ),
     ],
     "fmu_src/sinsfmu/sensors.py": [
         (
             "SOURCE_TABLE: tuple[Source, ...] = (",
-            "def _slow_markov_bias(group: GyroErrors | AccelErrors) -> tuple[float, float, float]:\n"
+            "def _slow_markov_bias(group: GyroErrors | AccelErrors)"
+            " -> tuple[float, float, float]:\n"
             "    sigma = float(group.slow_markov_bias_sigma)\n"
             "    tau = float(group.slow_markov_bias_time)\n"
             "    return 1.0 / tau, sigma * math.sqrt(2.0 / tau), sigma\n\n\n",
@@ -130,7 +131,8 @@ documentation.main()
 names = [v.name for v in OUTPUTS]
 runs = {}
 for key, fmu in fmus.items():
-    for label, values in (("on", start), ("off", {k: 0.0 for k in start if "slow" in k and k.endswith("sigma")})):
+    off = {k: 0.0 for k in start if k.endswith("slow_markov_bias_sigma")}
+    for label, values in (("on", start), ("off", off)):
         r = simulate_fmu(str(fmu), stop_time=60.0, output_interval=0.5, step_size=0.5,
                          start_values=values, output=names)
         runs[f"{key}-{label}"] = np.column_stack([r[n] for n in names]).tolist()

@@ -12,7 +12,6 @@ import pytest
 
 from sinsfmu import codegen
 from sinsfmu.params import PARAMETER_SPECS
-from sinsfmu.variables import VARIABLES
 
 NATIVE = codegen.NATIVE_DIR
 HAND_WRITTEN = sorted(
