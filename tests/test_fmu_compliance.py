@@ -262,6 +262,16 @@ def test_archive_carries_documentation_and_model_code(fmu_path: Path) -> None:
         index = archive.read("documentation/index.html").decode("utf-8")
     assert "documentation/index.html" in names
     assert "SinsErrors" in index
+    # every parameter with its declared range and why it is physical
+    from html import escape
+
+    from sinsfmu.documentation import range_text
+
+    for var in VARIABLES:
+        if var.causality == "parameter" and var.min is not None:
+            cell = f"<tr><td><code>{var.name}</code></td>"
+            row = next(line for line in index.splitlines() if line.startswith(cell))
+            assert escape(range_text(var.min, var.max)) in row and escape(var.why) in row
     bundled = {n.rsplit("/", 1)[1] for n in names if re.fullmatch(r"resources/sinsfmu/\w+\.py", n)}
     for module in (
         "__init__.py",
@@ -274,6 +284,7 @@ def test_archive_carries_documentation_and_model_code(fmu_path: Path) -> None:
         "philox.py",
         "stepper.py",
         "pythonfmu_exit.py",
+        "units.py",
         "variables.py",
         "model_description.py",
     ):

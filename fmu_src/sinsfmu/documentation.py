@@ -1,4 +1,5 @@
-"""``documentation/index.html`` of the FMU, generated from the variable table."""
+"""``documentation/index.html`` of the FMU and the README's interface table, generated from
+the variable table (and from the committed contract it produces)."""
 
 from __future__ import annotations
 
@@ -10,6 +11,13 @@ from .variables import INPUTS, OUTPUTS, PARAMETERS, Variable
 PAPER = 'V. V. Matveev, "Errors of strapdown inertial navigation systems", Tula State University.'
 
 
+def range_text(low: float | str | None, high: float | str | None) -> str:
+    """``low .. high`` of a declared range, empty when there is none."""
+    if low is None and high is None:
+        return ""
+    return f"{'' if low is None else low} .. {'' if high is None else high}"
+
+
 def _rows(variables: tuple[Variable, ...]) -> str:
     rows = []
     for v in variables:
@@ -18,17 +26,19 @@ def _rows(variables: tuple[Variable, ...]) -> str:
             if v.start is None
             else escape(str(v.start).lower() if isinstance(v.start, bool) else str(v.start))
         )
+        allowed = escape(range_text(v.min, v.max))
+        why = f"<br><small>range: {escape(v.why)}</small>" if v.why else ""
         rows.append(
             f"<tr><td><code>{escape(v.name)}</code></td><td>{v.type}</td>"
             f"<td>{escape(v.unit or '')}</td><td>{escape(v.display_unit or '')}</td>"
-            f"<td>{start}</td><td>{escape(v.description)}</td></tr>"
+            f"<td>{start}</td><td>{allowed}</td><td>{escape(v.description)}{why}</td></tr>"
         )
     return "\n".join(rows)
 
 
 def index_html() -> str:
     """The FMU's documentation page: what it models, every variable with units, the source."""
-    columns = ("name", "type", "unit", "display", "start", "description")
+    columns = ("name", "type", "unit", "display", "start", "range", "description")
     head = "<tr>" + "".join(f"<th>{c}</th>" for c in columns) + "</tr>"
     sections = "".join(
         f"<h2>{title}</h2>\n<table>\n{head}\n{_rows(group)}\n</table>\n"
@@ -54,7 +64,12 @@ coupling at <code>latitude</code>.</li>
 <li><code>vertical_channel</code>: 0 integrate, 1 inertial (2g/R feedback, unstable),
 2 aided (held at 0).</li>
 <li>Sensor errors per axis: white noise (ARW, VRW), turn-on bias, first-order Gauss-Markov
-bias, random walk, known bias, and the bias and noise inputs (held over each step).</li>
+bias, random walk, known bias, and the external error inputs. The bias and noise inputs are
+one concept, an external sensor error held over each step: both are added to the sensor's
+error. They are two ports so that a bias signal and a noise generator can be connected
+separately; a noise input of density q needs samples of sigma q/sqrt(h) at step h.</li>
+<li>Parameters outside their range (min/max above) are refused when initialisation ends,
+with a message naming the variable and the range; every doStep then fails.</li>
 <li>Exact discretisation at any communication step (matrix exponential, Van Loan): results
 do not depend on the step size. Same seed and steps give identical outputs.</li>
 <li>Random numbers: Philox4x64-10 keyed by <code>seed</code>, Box-Muller normals.</li>
@@ -93,11 +108,15 @@ def interface_markdown(model_description: str) -> str:
         display = kind.get("displayUnit", "")
         start = kind.get("start", "")
         unit_text = f"{unit} ({display})" if display and display != unit else unit
+        allowed = range_text(kind.get("min"), kind.get("max"))
         description = (var.get("description") or "").replace("|", "\\|")
         groups[causality].append(
-            f"| `{var.get('name')}` | {kind.tag} | {unit_text} | {start} | {description} |"
+            f"| `{var.get('name')}` | {kind.tag} | {unit_text} | {start} | {allowed} "
+            f"| {description} |"
         )
-    head = "| name | type | unit (display) | start | description |\n|---|---|---|---|---|"
+    head = (
+        "| name | type | unit (display) | start | range | description |\n|---|---|---|---|---|---|"
+    )
     parts = []
     for title, key in (("Parameters", "parameter"), ("Inputs", "input"), ("Outputs", "output")):
         parts.append(f"**{title}** ({len(groups[key])})\n\n{head}\n" + "\n".join(groups[key]))

@@ -13,7 +13,8 @@ from xml.dom.minidom import parseString
 from xml.etree.ElementTree import Element, SubElement, tostring
 
 from . import __version__
-from .variables import UNITS, VARIABLES, Variable
+from .units import UNITS
+from .variables import VARIABLES, Variable
 
 MODEL_NAME = "SinsErrors"
 DESCRIPTION = (

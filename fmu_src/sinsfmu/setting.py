@@ -18,8 +18,8 @@ from collections.abc import Iterable
 from dataclasses import dataclass, field
 
 from .params import MODES, VERTICAL_CHANNELS, SinsParameters, validate
-from .units import known_units, normalise_unit, si_unit_of, split_quantity, unit_factor
-from .variables import BY_NAME, UNITS
+from .units import UNITS, known_units, normalise_unit, si_unit_of, split_quantity, unit_factor
+from .variables import BY_NAME
 
 Value = float | int | bool
 

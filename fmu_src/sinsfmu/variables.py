@@ -19,14 +19,13 @@ from dataclasses import dataclass
 from .params import PARAMETER_SPECS
 from .sensors import AXES, SENSORS, initial_draw_dependencies
 from .stepper import OUTPUT_NAMES
-from .units import STANDARD_GRAVITY, UNITS, DisplayUnit, Unit
+from .units import UNITS, DisplayUnit, Unit
 
 __all__ = [
     "BY_NAME",
     "INPUTS",
     "OUTPUTS",
     "PARAMETERS",
-    "STANDARD_GRAVITY",
     "UNITS",
     "VARIABLES",
     "DisplayUnit",
