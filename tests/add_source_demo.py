@@ -136,7 +136,7 @@ for key, fmu in fmus.items():
         r = simulate_fmu(str(fmu), stop_time=60.0, output_interval=0.5, step_size=0.5,
                          start_values=values, output=names)
         runs[f"{key}-{label}"] = np.column_stack([r[n] for n in names]).tolist()
-print(json.dumps({"names": names, "runs": runs,
+print(json.dumps({"names": names, "runs": runs, "guid": codegen.interface_guid("fmi2"),
                   "deps": list(BY_NAME["accel.total_error.x"].initial_dependencies)}))
 """
 

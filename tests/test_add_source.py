@@ -9,6 +9,8 @@ import numpy as np
 import pytest
 from add_source_demo import EDITS, GENERATED, run
 
+from sinsfmu.codegen import interface_guid
+
 
 @pytest.mark.slow
 def test_a_new_source_is_three_edits_and_both_fmus_agree_on_it(tmp_path: Path) -> None:
@@ -30,5 +32,7 @@ def test_a_new_source_is_three_edits_and_both_fmus_agree_on_it(tmp_path: Path) -
             assert not np.allclose(on[:, k], off[:, k]), (fmu, name)
         k = names.index("sigma.attitude.north")
         assert on[-1, k] > off[-1, k] > 0.0
+    # a new interface, a new guid (derived, never edited)
+    assert result["guid"] != interface_guid("fmi2")
     # its initial draw is declared: every earlier presence parameter, its own sigma
     assert {"gyro.slow_markov_bias_sigma", "accel.slow_markov_bias_sigma"} <= set(result["deps"])

@@ -16,9 +16,8 @@
 #include "sins_instance.h"
 #include "sins_memory.h"
 
-/* The native FMU's guid; the build copies it into modelDescription.xml. Change it with
- * every change of the interface. */
-#define SINS_FMI2_GUID "{5f3b1c62-8a7e-4d51-9c1e-2b7f0d9a4e11}"
+/* The native FMU's guid, SINS_FMI2_GUID, is generated from the interface (sins_interface.h);
+ * the build copies it into modelDescription.xml. */
 
 typedef struct {
     fmi2CallbackLogger logger;

@@ -12,8 +12,8 @@
 
 #include "fmi3_face.h"
 
-/* The FMI 3.0 instantiation token; the build copies it into modelDescription.xml. */
-#define SINS_FMI3_TOKEN "{9a0d7e35-2c4b-4f8e-b6a1-71e3c5d2f084}"
+/* The FMI 3.0 instantiation token, SINS_FMI3_TOKEN, is generated from the interface
+ * (sins_interface.h); the build copies it into modelDescription.xml. */
 
 typedef struct {
     size_t size;

@@ -136,6 +136,11 @@ enum {
 };
 #define SINS_N_SOURCES 3 /* a macro: array sizes in #if follow it */
 
+/* Identities of the native FMUs: name-based UUIDs of the interface above, so a
+ * changed interface never passes for the old one (codegen.interface_guid). */
+#define SINS_FMI2_GUID "{e0616ad9-70c3-5c28-ac30-e77f4f2afbdb}"
+#define SINS_FMI3_TOKEN "{0e2fbd89-e277-5656-91b9-4d99809b4c94}"
+
 /* Serialized FMU state: byte offset of each header field (codegen.state_layout). */
 #define SINS_STATE_AT_MAGIC 0u /* 16 bytes: magic "SinsErrorsNative" (no terminator) */
 #define SINS_STATE_AT_VERSION 16u /* 4 bytes: layout version */

@@ -18,6 +18,7 @@ from __future__ import annotations
 import argparse
 import re
 import sys
+import uuid
 from dataclasses import fields, is_dataclass
 from pathlib import Path
 from typing import Any
@@ -128,6 +129,17 @@ def _struct_definitions() -> str:
     return "\n".join(out)
 
 
+# -- identities ---------------------------------------------------------------------------
+def interface_guid(face: str) -> str:
+    """The guid (FMI 2.0) or instantiation token (FMI 3.0, ``face`` = ``fmi3``) of the
+    native FMUs: a name-based UUID of the interface, so it changes exactly when the
+    variables, their attributes or the model structure do."""
+    from .model_description import build_model_description, normalised, to_text
+
+    interface = normalised(to_text(build_model_description("*", "*", "*")))
+    return "{" + str(uuid.uuid5(uuid.NAMESPACE_URL, f"sinserrors:{face}:{interface}")) + "}"
+
+
 # -- the state layout -----------------------------------------------------------------------
 def state_layout() -> list[tuple[str, int, str]]:
     """The serialized FMU state's header fields: (name, size in bytes, meaning), in order.
@@ -192,6 +204,11 @@ def header_text() -> str:
         *[f"    SINS_SOURCE_{_macro(s)}," for s in SOURCES],
         "};",
         f"#define SINS_N_SOURCES {len(SOURCES)} /* a macro: array sizes in #if follow it */",
+        "",
+        "/* Identities of the native FMUs: name-based UUIDs of the interface above, so a",
+        " * changed interface never passes for the old one (codegen.interface_guid). */",
+        f'#define SINS_FMI2_GUID "{interface_guid("fmi2")}"',
+        f'#define SINS_FMI3_TOKEN "{interface_guid("fmi3")}"',
         "",
         "/* Serialized FMU state: byte offset of each header field (codegen.state_layout). */",
     ]

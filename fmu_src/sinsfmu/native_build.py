@@ -144,13 +144,15 @@ def _defined_string(source: str, macro: str) -> str:
 
 
 def fmi2_guid() -> str:
-    """The guid compiled into ``fmi2_sinserrors.c`` (its ``SINS_FMI2_GUID``)."""
-    return _defined_string("fmi2_sinserrors.c", "SINS_FMI2_GUID")
+    """The guid compiled into the FMI 2.0 FMU (``SINS_FMI2_GUID`` of the generated
+    ``sins_interface.h``)."""
+    return _defined_string("sins_interface.h", "SINS_FMI2_GUID")
 
 
 def fmi3_token() -> str:
-    """The instantiation token compiled into ``fmi3_sinserrors.c`` (``SINS_FMI3_TOKEN``)."""
-    return _defined_string("fmi3_sinserrors.c", "SINS_FMI3_TOKEN")
+    """The instantiation token compiled into the FMI 3.0 FMU (``SINS_FMI3_TOKEN`` of the
+    generated ``sins_interface.h``)."""
+    return _defined_string("sins_interface.h", "SINS_FMI3_TOKEN")
 
 
 def fmi2_model_description(guid: str, generation_date: str) -> str:
