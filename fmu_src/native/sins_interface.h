@@ -159,6 +159,10 @@ enum {
 #define SINS_STATE_AT_BLOCK_OFFSET 464u /* 8 bytes: steps taken in the running block (uint64) */
 #define SINS_STATE_HEADER 472u /* then z (8 n) and P0 (8 n^2) */
 
+/* The one rule across parameters (params.LATITUDE_EARTH_RATE); %s: the latitude. */
+#define SINS_LATITUDE_EARTH_RATE_MESSAGE \
+    "latitude must satisfy |latitude| < pi/2 rad (90 deg) in earth_rate mode, got %s"
+
 enum { SINS_REAL, SINS_INTEGER, SINS_BOOLEAN };
 
 /* One parameter: where it lives in SinsParams, its default and allowed range. */

@@ -85,7 +85,7 @@ void sins_format_double(double value, char *buf, size_t size)
 
 int sins_params_validate(const SinsParams *p, char *msg, size_t size)
 {
-    const double limit = 3.141592653589793 / 2.0; /* math.pi / 2 */
+    const double limit = sins_parameters[SINS_VR_LATITUDE].high; /* pi/2 */
     char text[40];
     unsigned vr;
     for (vr = 0; vr < SINS_N_PARAMETERS; ++vr) {
@@ -109,10 +109,7 @@ int sins_params_validate(const SinsParams *p, char *msg, size_t size)
     /* the one rule across parameters (params.LATITUDE_EARTH_RATE): tan(latitude) in F */
     if (p->mode == SINS_EARTH_RATE && !(fabs(p->latitude) < limit)) {
         sins_format_double(p->latitude, text, sizeof text);
-        snprintf(msg, size,
-                 "latitude must satisfy |latitude| < pi/2 rad (90 deg) in earth_rate mode, "
-                 "got %s",
-                 text);
+        snprintf(msg, size, SINS_LATITUDE_EARTH_RATE_MESSAGE, text);
         return -1;
     }
     return 0;

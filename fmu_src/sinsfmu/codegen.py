@@ -23,7 +23,7 @@ from dataclasses import fields, is_dataclass
 from pathlib import Path
 from typing import Any
 
-from .params import PARAMETER_SPECS, SinsParameters
+from .params import LATITUDE_EARTH_RATE, PARAMETER_SPECS, SinsParameters
 from .sensors import AXES, SENSORS, SOURCES
 from .variables import INPUTS, OUTPUTS, VARIABLES
 
@@ -218,6 +218,10 @@ def header_text() -> str:
         offset += size
     lines += [
         f"#define SINS_STATE_HEADER {offset}u /* then z (8 n) and P0 (8 n^2) */",
+        "",
+        "/* The one rule across parameters (params.LATITUDE_EARTH_RATE); %s: the latitude. */",
+        "#define SINS_LATITUDE_EARTH_RATE_MESSAGE \\",
+        f"    {_c_string(LATITUDE_EARTH_RATE.format(value='%s'))}",
         "",
         "enum { SINS_REAL, SINS_INTEGER, SINS_BOOLEAN };",
         "",

@@ -44,7 +44,8 @@ VERTICAL_CHANNELS = {
 SEED_MAX = 2**31 - 1
 """Largest ``seed``: the FMI 2.0 Integer is a signed 32-bit value."""
 
-_AXIS_WORDS = {"x": "x (north)", "y": "y (east)", "z": "z (down)"}
+AXIS_WORDS = {"x": "x (north)", "y": "y (east)", "z": "z (down)"}
+"""How descriptions name the sensor axes (aligned with North, East, Down)."""
 
 
 # -- the declaration of one parameter -----------------------------------------------------
@@ -556,7 +557,7 @@ def _specs(obj: Any, prefix: str, c_prefix: str) -> Iterator[ParameterSpec]:
             for k, axis in enumerate(fields(value)):
                 start = getattr(value, axis.name)
                 text = info.description.format(
-                    axis=axis.name, axis_word=_AXIS_WORDS.get(axis.name, axis.name)
+                    axis=axis.name, axis_word=AXIS_WORDS.get(axis.name, axis.name)
                 )
                 yield ParameterSpec(
                     f"{name}.{axis.name}",
@@ -632,6 +633,6 @@ def validate(params: SinsParameters) -> None:
         message = check_parameter(spec, params.get(spec.name))
         if message is not None:
             raise ValueError(message)
-    latitude = float(params.latitude)
-    if params.mode == EARTH_RATE and not abs(latitude) < math.pi / 2:
+    latitude, limit = float(params.latitude), SPEC_BY_NAME["latitude"].high  # pi/2
+    if params.mode == EARTH_RATE and not (limit is not None and abs(latitude) < limit):
         raise ValueError(LATITUDE_EARTH_RATE.format(value=repr(latitude)))

@@ -16,7 +16,7 @@ from __future__ import annotations
 
 from dataclasses import dataclass
 
-from .params import PARAMETER_SPECS
+from .params import AXIS_WORDS, PARAMETER_SPECS
 from .sensors import AXES, SENSORS, initial_draw_dependencies
 from .stepper import OUTPUT_NAMES
 from .units import UNITS, DisplayUnit, Unit
@@ -62,7 +62,6 @@ class Variable:
     target: int = -1
 
 
-_AXIS_WORD = {"x": "x (north)", "y": "y (east)", "z": "z (down)"}
 _SENSOR_UNITS = {"gyro": ("rad/s", "deg/h", "Gyro"), "accel": ("m/s2", "ug", "Accelerometer")}
 
 
@@ -100,7 +99,7 @@ def _inputs() -> list[Variable]:
                         "Real",
                         "input",
                         "continuous",
-                        f"{word} error input: {text}, axis {_AXIS_WORD[axis_name]} [{unit}]",
+                        f"{word} error input: {text}, axis {AXIS_WORDS[axis_name]} [{unit}]",
                         unit,
                         display,
                         0.0,
@@ -130,7 +129,7 @@ def _output_info(name: str) -> tuple[str, str | None, str, tuple[str, ...]]:
             *initial_draw_dependencies(sensor),
         )
         text = ("Gyro" if sensor == "gyro" else "Accelerometer") + (
-            f" error now, axis {_AXIS_WORD[parts[2]]}: bias, inputs and bias states, "
+            f" error now, axis {AXIS_WORDS[parts[2]]}: bias, inputs and bias states, "
             f"white noise excluded [{unit}]"
         )
         return unit, display, text, deps
