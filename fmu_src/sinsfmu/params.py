@@ -132,6 +132,18 @@ _TAU_WHY = (
 )
 
 
+def _correlation_time(sensor: str) -> Any:
+    """A sensor's Gauss-Markov correlation time: the same declaration for both sensors."""
+    return parameter(
+        100.0,
+        f"{sensor} Gauss-Markov bias correlation time, > 0 [s]",
+        unit="s",
+        low=1.0,
+        high=1e9,
+        why=_TAU_WHY,
+    )
+
+
 @dataclass
 class GyroErrors:
     """Gyro error sources, identical on the three axes except the known bias.
@@ -183,14 +195,7 @@ class GyroErrors:
         high=1.0,
         why="as turn_on_bias_sigma",
     )
-    markov_bias_time: float = parameter(
-        100.0,
-        "Gyro Gauss-Markov bias correlation time, > 0 [s]",
-        unit="s",
-        low=1.0,
-        high=1e9,
-        why=_TAU_WHY,
-    )
+    markov_bias_time: float = _correlation_time("Gyro")
     rate_random_walk: float = parameter(
         0.0,
         "Gyro rate random walk density [rad/s1.5]",
@@ -271,14 +276,7 @@ class AccelErrors:
         high=10.0,
         why="as turn_on_bias_sigma",
     )
-    markov_bias_time: float = parameter(
-        100.0,
-        "Accelerometer Gauss-Markov bias correlation time, > 0 [s]",
-        unit="s",
-        low=1.0,
-        high=1e9,
-        why=_TAU_WHY,
-    )
+    markov_bias_time: float = _correlation_time("Accelerometer")
     random_walk: float = parameter(
         0.0,
         "Accelerometer bias random walk density [m/s2.5]",
