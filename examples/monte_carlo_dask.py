@@ -50,9 +50,10 @@ def main(argv: list[str] | None = None) -> int:
     params = SinsParameters()  # the paper's MEMS gyro and ADIS16003 accelerometer
     print(f"{args.runs} runs of {fmu} on {args.workers} workers, {args.stop:g} s each")
     dataset = run_montecarlo(
-        fmu,
         params,
         args.runs,
+        engine="fmu",
+        fmu=fmu,
         stop=args.stop,
         step=args.step,
         seed0=args.seed0,
@@ -68,6 +69,7 @@ def main(argv: list[str] | None = None) -> int:
         params,
         args.out / "monte_carlo_dask.png",
         f"SinsErrors FMU Monte Carlo on dask: {args.runs} runs, step {args.step:g} s",
+        runs=args.runs,
     )
     print(f"netcdf: {nc}\nplot: {plot}")
     lo, hi = (math.sqrt(b) for b in variance_ratio_bounds(args.runs))

@@ -12,9 +12,9 @@ from pathlib import Path
 
 import numpy as np
 import pytest
-from scipy.stats import chi2
 
 from sinsfmu import cli
+from sinsfmu.montecarlo import variance_ratio_bounds
 from sinsfmu.params import SinsParameters
 from sinsfmu.presets import PRESETS
 from sinsfmu.setting import parse_setting
@@ -152,7 +152,7 @@ def test_simulate_prints_summary_with_display_units(
     assert "attitude 1-sigma [deg]" in out
     sigma_line = next(line for line in out.splitlines() if line.startswith("position 1-sigma"))
     north = float(sigma_line.split()[-3])
-    assert north == pytest.approx(829.68, rel=1e-4)  # the paper's example, with the accel part
+    assert north == pytest.approx(829.68, rel=1e-4)  # eqs. 1-6 at the paper's example, with accel
 
 
 def test_simulate_seed_reproduces_and_differs(fmu_path: Path, tmp_path: Path) -> None:
@@ -255,8 +255,10 @@ def test_typo_through_the_entry_point_exits_non_zero(fmu_path: Path) -> None:
 
 
 # -- budget -------------------------------------------------------------------------------
-PAPER_180S = {
-    # row: (attitude deg, velocity m/s, position m) as the issue quotes them; None: not quoted
+OURS_180S = {
+    # row: (attitude deg, velocity m/s, position m) of this library's forms at the paper's
+    # example time (test_budget.py checks them; the paper prints only the short-interval
+    # ones, to fewer digits); None: no such figure
     "gyro_noise_exact": ("0.6653", "11.877", "829.68"),
     "gyro_noise_short": ("0.6708", "11.94", "832.15"),
     "accel_noise_exact": (None, "0.014636", "1.5261"),
@@ -270,43 +272,70 @@ def _tolerance(quoted: str) -> float:
     return max(1e-4 * float(quoted), 0.5 * 10.0**-decimals * (1 + 1e-9))
 
 
-def test_budget_json_has_the_paper_numbers_at_180_s() -> None:
+def test_budget_json_has_our_figures_for_the_papers_example() -> None:
     done = run_cli("budget", "--time", "180", "--json")
     assert done.returncode == 0, done.stderr
     report = json.loads(done.stdout)
-    assert report["units"] == {"attitude": "deg", "velocity": "m/s", "position": "m"}
+    assert report["units"] == {
+        "attitude": "deg",
+        "velocity": "m/s",
+        "position": "m",
+        "horizontal": "m",
+    }
     (entry,) = report["budget"]
     assert entry["time"] == 180.0
-    rows = entry["rows"]
-    for row, quoted in PAPER_180S.items():
+    rows = entry["paper_forms"]
+    for row, quoted in OURS_180S.items():
         for channel, text in zip(("attitude", "velocity", "position"), quoted, strict=True):
             if text is not None:
                 got = rows[row][channel]
                 assert abs(got - float(text)) <= _tolerance(text), (row, channel, got, text)
-    for channel in ("attitude", "velocity", "position"):
-        total = math.hypot(rows["gyro_noise_exact"][channel], rows["accel_noise_exact"][channel])
-        assert rows["total_exact"][channel] == pytest.approx(total, rel=1e-12)
-        assert rows["gyro_turn_on_bias"][channel] == 0.0
+    # the model's rows by source: the defaults configure the two white noises only
+    assert set(entry["sources"]) == {"gyro.arw", "accel.vrw"}
+    assert entry["sources"]["gyro.arw"]["position"]["north"] == pytest.approx(829.68, rel=1e-5)
+    for quantity in ("attitude", "velocity", "position"):
+        for axis in ("north", "east", "down"):
+            parts = [entry["sources"][s][quantity][axis] for s in ("gyro.arw", "accel.vrw")]
+            total = entry["total"][quantity][axis]
+            assert total == pytest.approx(math.hypot(*parts), rel=1e-12)
+    drms = math.hypot(entry["total"]["position"]["north"], entry["total"]["position"]["east"])
+    assert entry["horizontal"]["drms"] == pytest.approx(drms, rel=1e-12)
+    assert entry["horizontal"]["2drms"] == pytest.approx(2 * drms, rel=1e-12)
 
 
-def test_budget_text_prints_the_paper_numbers(capsys: pytest.CaptureFixture[str]) -> None:
+def test_budget_text_prints_our_figures_for_the_paper(capsys: pytest.CaptureFixture[str]) -> None:
     assert cli.main(["budget", "--time", "60", "180"]) == 0
     out = capsys.readouterr().out
     assert "t = 60 s" in out and "t = 180 s" in out
     block = out.split("t = 180 s")[1]
     for text in ("0.6653", "11.877", "829.68", "832.15", "0.014636", "1.5261", "1.5337"):
         assert text in block
+    assert "CEP (50 %)" in block and "total (the FMU's sigma.*)" in block
 
 
-def test_budget_with_turn_on_bias_and_datasheet_units(capsys: pytest.CaptureFixture[str]) -> None:
+def test_budget_has_a_row_for_every_configured_source(capsys: pytest.CaptureFixture[str]) -> None:
     from sinsfmu.budget import bias_response
 
     args = ["budget", "--time", "180", "--json", "--set", "gyro.turn_on_bias_sigma=10deg/h"]
+    args += ["--set", "gyro.markov_bias_sigma=1deg/h", "--set", "accel.random_walk=1e-5"]
+    args += ["--set", "accel.bias.x=100ug", "--set", "init.velocity_error.east=0.2"]
     assert cli.main(args) == 0
-    rows = json.loads(capsys.readouterr().out)["budget"][0]["rows"]
+    entry = json.loads(capsys.readouterr().out)["budget"][0]
+    assert list(entry["sources"]) == [
+        "gyro.arw",
+        "gyro.turn_on_bias_sigma",
+        "gyro.markov_bias_sigma",
+        "accel.vrw",
+        "accel.random_walk",
+    ]
     expected = bias_response(10 * DEG / 3600.0, 0.0, 180.0)
-    assert rows["gyro_turn_on_bias"]["position"] == pytest.approx(abs(expected.position))
-    assert rows["total_exact"]["position"] > rows["gyro_noise_exact"]["position"]
+    turn_on = entry["sources"]["gyro.turn_on_bias_sigma"]
+    assert turn_on["position"]["north"] == pytest.approx(abs(expected.position), rel=1e-9)
+    assert entry["paper_forms"]["gyro_turn_on_bias"]["position"] == pytest.approx(
+        abs(expected.position)
+    )
+    assert entry["known_bias"]["velocity"]["north"] > 0.0  # an x accelerometer bias
+    assert entry["initial_errors"]["velocity"]["east"] != 0.0
 
 
 def test_budget_rejects_inputs(capsys: pytest.CaptureFixture[str]) -> None:
@@ -391,24 +420,33 @@ def test_montecarlo_netcdf_reads_back(ensemble: tuple[Path, str]) -> None:
         assert (nc.parent / "mc.png").read_bytes()[:8] == PNG_MAGIC
 
 
-def test_montecarlo_sample_sigma_within_chi_square_bounds(ensemble: tuple[Path, str]) -> None:
+def test_montecarlo_report_is_the_statistics_of_its_dataset(ensemble: tuple[Path, str]) -> None:
+    """The printed sample/predicted ratios and verdicts are those of the NetCDF's runs.
+
+    Whether such an ensemble has the predicted statistics is proven with enough runs by
+    test_montecarlo.py and test_fmu_fmpy.py (a band that rejects a 10 % sigma error needs
+    about 2000 runs per output); this run of 24 checks the report, not the model.
+    """
     import xarray as xr
 
     nc, stdout = ensemble
-    dof = RUNS - 1
-    lo, hi = chi2.ppf(0.0005, dof) / dof, chi2.ppf(0.9995, dof) / dof
+    lo, hi = (math.sqrt(b) for b in variance_ratio_bounds(RUNS))
+    assert f"ratio band {lo:.3f} .. {hi:.3f}" in stdout
+    printed = {line.split()[0]: line.split() for line in stdout.splitlines() if "_error." in line}
     with xr.open_dataset(nc, engine="h5netcdf") as ds:
         for kind in ("attitude", "velocity", "position"):
             for axis in ("north", "east", "down"):
-                sample = ds[f"{kind}_error.{axis}"].isel(time=-1).values
+                error = f"{kind}_error.{axis}"
+                sample = float(ds[error].isel(time=-1).std(ddof=1))
                 predicted = ds[f"sigma.{kind}.{axis}"].isel(time=-1).values
                 assert np.ptp(predicted) == 0.0  # the same prediction in every run
-                ratio = np.var(sample, ddof=1) / predicted[0] ** 2
-                assert lo < ratio < hi, (kind, axis, ratio)
+                ratio = sample / predicted[0]
+                row = printed[error]
+                assert float(row[4]) == pytest.approx(ratio, abs=5e-5), error
+                assert row[5] == ("ok" if lo <= ratio <= hi else "OUTSIDE"), error
         assert ds["sigma.velocity.down"].isel(run=0, time=-1) == pytest.approx(
             VRW * math.sqrt(20.0), rel=1e-12
         )
-    assert stdout.count(" ok") == 9
 
 
 def test_montecarlo_run_is_reproducible_from_its_seed(
@@ -461,3 +499,109 @@ def test_montecarlo_without_a_scheduler_is_an_error(
     args = ["montecarlo", "--fmu", str(fmu_path), "--runs", "2", "--stop", "1"]
     assert cli.main([*args, "--scheduler", "tcp://127.0.0.1:9"]) == 1
     assert "monte carlo failed" in capsys.readouterr().err
+
+
+# -- rough edges: each refused before a run starts, with a message and no traceback --------
+@pytest.mark.parametrize(
+    ("args", "words"),
+    [
+        (["--stop", "180", "--step", "1000"], ["step (1000 s)", "longer", "stop time (180 s)"]),
+        (["--stop", "0"], ["> 0"]),
+        (["--stop", "2e6", "--step", "0.01"], ["2e+08", "--yes"]),
+        (["--preset", "paper-mems", "--preset", "tactical"], ["--preset given 2 times"]),
+        (["--record-every", "0", "--csv", "x.csv"], ["--record-every must be >= 1"]),
+    ],
+    ids=["step-beyond-stop", "zero-stop", "huge-run", "two-presets", "record-every"],
+)
+def test_simulate_refuses_a_bad_request_at_once(
+    args: list[str], words: list[str], capsys: pytest.CaptureFixture[str], fmu_path: Path
+) -> None:
+    assert cli.main(["simulate", "--fmu", str(fmu_path), *args]) == 1
+    captured = capsys.readouterr()
+    assert captured.out == ""
+    for word in words:
+        assert word in captured.err, captured.err
+    assert "Traceback" not in captured.err
+
+
+def test_output_paths_are_checked_before_the_run(
+    fmu_path: Path, tmp_path: Path, capsys: pytest.CaptureFixture[str]
+) -> None:
+    cases = {
+        ("--plot", str(tmp_path)): "is a directory",
+        ("--plot", str(tmp_path / "figure")): "must end in .png",
+        ("--csv", str(tmp_path / "missing" / "run.csv")): "does not exist",
+    }
+    for (option, path), words in cases.items():
+        assert cli.main(["simulate", "--fmu", str(fmu_path), option, path]) == 1, option
+        captured = capsys.readouterr()
+        assert captured.out == "" and words in captured.err and option in captured.err
+    assert list(tmp_path.iterdir()) == []  # nothing written anywhere
+
+
+def test_montecarlo_refuses_outputs_and_steps_it_cannot_honour(
+    fmu_path: Path, tmp_path: Path, capsys: pytest.CaptureFixture[str]
+) -> None:
+    base = ["montecarlo", "--fmu", str(fmu_path), "--runs", "4", "--stop", "1"]
+    assert cli.main([*base, "--step", "0.3"]) == 1
+    assert "whole number of steps" in capsys.readouterr().err
+    assert cli.main([*base, "--step", "0.5", "--out", str(tmp_path / "mc.csv")]) == 1
+    assert "must end in .nc" in capsys.readouterr().err
+
+
+def test_simulate_ends_exactly_at_a_stop_that_is_not_a_whole_number_of_steps(
+    fmu_path: Path, tmp_path: Path
+) -> None:
+    csv = tmp_path / "run.csv"
+    args = ["simulate", "--fmu", str(fmu_path), "--stop", "10", "--step", "3", "--csv", str(csv)]
+    assert cli.main(args) == 0
+    _, table = read_csv(csv)
+    np.testing.assert_array_equal(table[:, 0], [0.0, 3.0, 6.0, 9.0, 10.0])
+
+
+def test_csv_thinned_and_in_display_units(fmu_path: Path, tmp_path: Path) -> None:
+    full, thin = tmp_path / "full.csv", tmp_path / "thin.csv"
+    common = ["simulate", "--fmu", str(fmu_path), "--stop", "10", "--step", "0.5"]
+    assert cli.main([*common, "--csv", str(full)]) == 0
+    extra = ["--record-every", "3", "--units", "display"]
+    assert cli.main([*common, "--csv", str(thin), *extra]) == 0
+    header_si, si = read_csv(full)
+    header_shown, shown = read_csv(thin)
+    rows = [0, 3, 6, 9, 12, 15, 18, 20]  # every third sample and the last (t = 10 s)
+    np.testing.assert_array_equal(shown[:, 0], si[rows, 0])
+    phi = header_si.index("attitude_error.north [rad]")
+    assert header_shown[phi] == "attitude_error.north [deg]"
+    np.testing.assert_allclose(shown[:, phi], np.degrees(si[rows, phi]), rtol=1e-12)
+    rate = header_si.index("gyro.total_error.x [rad/s]")
+    assert header_shown[rate] == "gyro.total_error.x [deg/h]"
+
+
+def test_montecarlo_engines_give_the_same_runs(fmu_path: Path, tmp_path: Path) -> None:
+    """The default (ensemble) engine's runs are the FMU's runs of the same seeds."""
+    import xarray as xr
+
+    common = ["montecarlo", "--runs", "6", "--stop", "3", "--step", "0.1", "--seed0", "40"]
+    common += ["--workers", "1", "--set", "gyro.turn_on_bias_sigma=5deg/h"]
+    common += ["--set", "gyro.bias_input.x=1e-6", "--record-every", "4"]
+    ensemble, fmu = tmp_path / "ensemble.nc", tmp_path / "fmu.nc"
+    done = run_cli(*common, "--out", str(ensemble), timeout=300.0)
+    assert done.returncode == 0, done.stderr
+    assert "engine ensemble; recording every 4-th step and the last (9 times" in done.stdout
+    done = run_cli(*common, "--engine", "fmu", "--fmu", str(fmu_path), "--out", str(fmu))
+    assert done.returncode == 0, done.stderr
+    with xr.open_dataset(ensemble, engine="h5netcdf") as a, xr.open_dataset(fmu) as b:
+        assert a.attrs["engine"] == "ensemble" and b.attrs["engine"] == "fmu"
+        np.testing.assert_array_equal(a["time"].values, b["time"].values)
+        assert a["time"].values[-1] == pytest.approx(3.0)  # the last step is recorded
+        for name in OUTPUT_NAMES:
+            want = b[name].values
+            scale = max(float(np.max(np.abs(want))), 1e-300)
+            np.testing.assert_allclose(a[name].values, want, rtol=0, atol=1e-12 * scale)
+
+
+def test_montecarlo_fmu_file_needs_the_fmu_engine(
+    fmu_path: Path, capsys: pytest.CaptureFixture[str]
+) -> None:
+    args = ["montecarlo", "--runs", "4", "--engine", "ensemble", "--fmu", str(fmu_path)]
+    assert cli.main(args) == 1
+    assert "--engine fmu" in capsys.readouterr().err

@@ -10,12 +10,14 @@ from __future__ import annotations
 import argparse
 import importlib
 import json
+import os
 import sys
 from collections.abc import Sequence
 from pathlib import Path
-from typing import TYPE_CHECKING
+from typing import TYPE_CHECKING, Any
 
 from . import __version__
+from .simulate import CONFIRM_STEPS
 
 if TYPE_CHECKING:
     from .params import SinsParameters
@@ -56,6 +58,16 @@ def _build_native(dest: str | None) -> int:
     return 0
 
 
+def _preset_name(args: argparse.Namespace) -> str | None:
+    """The one ``--preset`` given (or None); ValueError if it was given more than once."""
+    names: list[str] = args.preset or []
+    if len(names) > 1:
+        raise ValueError(
+            f"--preset given {len(names)} times ({', '.join(names)}); {args.command} takes one"
+        )
+    return names[0] if names else None
+
+
 def _parameters(
     args: argparse.Namespace, seed: int | None = None
 ) -> tuple[SinsParameters, dict[str, float]]:
@@ -63,16 +75,35 @@ def _parameters(
     from .setting import parse_settings, resolve_parameters
 
     settings = parse_settings(args.set)
-    return resolve_parameters(args.preset, settings, seed), settings.inputs
+    return resolve_parameters(_preset_name(args), settings, seed), settings.inputs
+
+
+def _check_output(path: Path | None, option: str, suffix: str | None = None) -> None:
+    """Refuse, before a run starts, an output path that cannot be written as typed."""
+    if path is None:
+        return
+    if path.is_dir():
+        raise ValueError(f"{option}: {path} is a directory; give a file name")
+    if suffix is not None and path.suffix.lower() != suffix:
+        raise ValueError(f"{option}: {path} must end in {suffix} (the file is written as typed)")
+    parent = path.parent if str(path.parent) else Path(".")
+    if not parent.is_dir():
+        raise ValueError(f"{option}: the directory {parent} does not exist")
+    if not os.access(parent, os.W_OK):
+        raise ValueError(f"{option}: the directory {parent} is not writable")
 
 
 def _cmd_simulate(args: argparse.Namespace) -> int:
-    from .simulate import ensure_fmu, run_fmu, steps_of, write_csv
+    from .simulate import check_run_size, ensure_fmu, run_fmu, write_csv
     from .summary import simulation_summary
 
     try:
         params, inputs = _parameters(args, args.seed)
-        steps_of(args.stop, args.step)
+        check_run_size(args.stop, args.step, args.yes)
+        if args.record_every < 1:
+            raise ValueError(f"--record-every must be >= 1, got {args.record_every}")
+        _check_output(args.csv, "--csv")
+        _check_output(args.plot, "--plot", ".png")
         fmu = ensure_fmu(args.fmu)
     except (ValueError, KeyError, FileNotFoundError, RuntimeError) as exc:
         return _error(exc)
@@ -82,12 +113,21 @@ def _cmd_simulate(args: argparse.Namespace) -> int:
         return _error(f"simulation failed: {exc}")
     print(simulation_summary(result))
     if args.csv:
-        write_csv(result, args.csv)
+        write_csv(
+            result,
+            args.csv,
+            record_every=args.record_every,
+            display_units=args.units == "display",
+        )
         print(f"csv: {args.csv}")
     if args.plot:
         from .plotting import plot_simulation
 
-        heading = f"SinsErrors FMU ({args.preset or 'defaults'}), seed {params.seed}"
+        preset = _preset_name(args)
+        heading = (
+            f"SinsErrors FMU{f' ({preset})' if preset else ''}: seed {params.seed}, "
+            f"step {args.step:g} s"
+        )
         plot_simulation(result, args.plot, heading)
         print(f"plot: {args.plot}")
     return 0
@@ -114,30 +154,49 @@ def _cmd_budget(args: argparse.Namespace) -> int:
 def _cmd_montecarlo(args: argparse.Namespace) -> int:
     from .montecarlo import (
         check_runs,
+        check_whole_steps,
         checks_text,
+        record_every_for,
         require_netcdf_writer,
         run_montecarlo,
         sigma_checks,
         write_netcdf,
     )
+    from .seeded_ensemble import recorded_steps
     from .simulate import ensure_fmu, steps_of
 
+    engine = args.engine or ("fmu" if args.fmu else "ensemble")
     try:
         params, inputs = _parameters(args)
         check_runs(args.runs, args.seed0)
         if args.workers < 1:
             raise ValueError(f"--workers must be >= 1, got {args.workers}")
-        steps_of(args.stop, args.step)
+        if args.fmu and engine != "fmu":
+            raise ValueError("--fmu runs the FMU itself: it needs --engine fmu")
+        check_whole_steps(args.stop, args.step)
+        every = args.record_every or record_every_for(args.stop, args.step)
+        if every < 1:
+            raise ValueError(f"--record-every must be >= 1, got {args.record_every}")
+        _check_output(args.out, "--out", ".nc")
+        _check_output(args.plot, "--plot", ".png")
         if args.out:
             require_netcdf_writer()
-        fmu = ensure_fmu(args.fmu)
+        fmu = ensure_fmu(args.fmu) if engine == "fmu" else None
     except (ValueError, KeyError, FileNotFoundError, RuntimeError) as exc:
         return _error(exc)
+    n_steps = steps_of(args.stop, args.step)
+    print(
+        f"{args.runs} runs x {n_steps} steps of {args.step:g} s, engine {engine}; recording "
+        f"every {every}-th step and the last ({recorded_steps(n_steps, every).size} times "
+        "per run; --record-every K to change)"
+    )
     try:
         dataset = run_montecarlo(
-            fmu,
             params,
             args.runs,
+            engine=engine,
+            fmu=fmu,
+            record_every=every,
             stop=args.stop,
             step=args.step,
             seed0=args.seed0,
@@ -163,9 +222,62 @@ def _cmd_montecarlo(args: argparse.Namespace) -> int:
             predicted_sigma(dataset),
             params,
             args.plot,
-            f"SinsErrors FMU Monte Carlo: {args.runs} runs, seeds {args.seed0}.."
+            f"SinsErrors Monte Carlo ({engine}): {args.runs} runs, seeds {args.seed0}.."
             f"{args.seed0 + args.runs - 1}, step {args.step:g} s",
+            runs=args.runs,
         )
+        print(f"plot: {args.plot}")
+    return 0
+
+
+def _configurations(args: argparse.Namespace) -> list[Any]:
+    """The IMUs to compare: each --preset, with --set on all and --set-a/--set-b on the
+    first/second; one preset and --set-b compares the preset with a changed copy."""
+    from .compare import Configuration
+    from .setting import parse_settings, resolve_parameters
+
+    names: list[str | None] = list(args.preset or [])
+    if len(names) == 1 and args.set_b:
+        names.append(names[0])
+    if len(names) < 2:
+        raise ValueError(
+            "compare needs two or more IMUs: --preset A --preset B, or one --preset and --set-b"
+        )
+    configurations = []
+    for k, name in enumerate(names):
+        own = (args.set_a, args.set_b)[k] if k < 2 else []
+        settings = parse_settings([*args.set, *own])
+        if settings.inputs:
+            raise ValueError(
+                f"compare takes parameters only, not the inputs {', '.join(settings.inputs)}"
+            )
+        label = name or "defaults"
+        if own:
+            label += " (" + ", ".join(own) + ")"
+        configurations.append(Configuration(label, resolve_parameters(name, settings)))
+    return configurations
+
+
+def _cmd_compare(args: argparse.Namespace) -> int:
+    from .compare import comparison_json, comparison_text, growth
+
+    try:
+        configurations = _configurations(args)
+        if any(not t > 0.0 for t in args.time):
+            raise ValueError(f"--time values must be > 0 s, got {args.time}")
+        _check_output(args.plot, "--plot", ".png")
+    except (ValueError, KeyError) as exc:
+        return _error(exc)
+    if args.json:
+        print(json.dumps(comparison_json(configurations, args.time), indent=2))
+    else:
+        print(comparison_text(configurations, args.time))
+    if args.plot:
+        from .plotting import plot_comparison
+
+        horizon = max(args.time)
+        growths = {c.label: growth(c.params, horizon) for c in configurations}
+        plot_comparison(growths, args.plot, f"IMUs compared up to {horizon:g} s")
         print(f"plot: {args.plot}")
     return 0
 
@@ -185,7 +297,9 @@ def _cmd_presets(args: argparse.Namespace) -> int:
 
 
 def _add_model_options(parser: argparse.ArgumentParser) -> None:
-    parser.add_argument("--preset", default=None, help="IMU preset (see `sinsfmu presets`)")
+    parser.add_argument(
+        "--preset", action="append", default=None, help="IMU preset (see `sinsfmu presets`)"
+    )
     parser.add_argument(
         "--set",
         action="append",
@@ -222,7 +336,25 @@ def make_parser() -> argparse.ArgumentParser:
     sim.add_argument("--step", type=float, default=0.01, help="communication step [s] (0.01)")
     sim.add_argument("--seed", type=int, default=None, help="random seed (the FMU's `seed`)")
     sim.add_argument("--csv", type=Path, default=None, help="write all outputs vs time")
-    sim.add_argument("--plot", type=Path, default=None, help="write a PNG plot")
+    sim.add_argument(
+        "--record-every",
+        type=int,
+        default=1,
+        metavar="K",
+        help="CSV: every K-th step, and the last (1)",
+    )
+    sim.add_argument(
+        "--units",
+        choices=("si", "display"),
+        default="si",
+        help="CSV units: si, or the display units deg, deg/h, ... (si)",
+    )
+    sim.add_argument("--plot", type=Path, default=None, help="write a PNG plot (FILE.png)")
+    sim.add_argument(
+        "--yes",
+        action="store_true",
+        help=f"run even when the run has more than {CONFIRM_STEPS:.0e} steps",
+    )
     sim.set_defaults(handler=_cmd_simulate)
 
     budget = commands.add_parser("budget", help="closed-form error budget (the paper's table)")
@@ -233,15 +365,50 @@ def make_parser() -> argparse.ArgumentParser:
     budget.add_argument("--json", action="store_true", help="print JSON instead of a table")
     budget.set_defaults(handler=_cmd_budget)
 
-    mc = commands.add_parser("montecarlo", help="ensemble of FMU runs on dask.distributed")
+    compare = commands.add_parser("compare", help="IMUs side by side: budget totals and a plot")
+    _add_model_options(compare)
+    for letter, which in (("a", "first"), ("b", "second")):
+        compare.add_argument(
+            f"--set-{letter}",
+            action="append",
+            default=[],
+            metavar="NAME=VALUE",
+            help=f"a setting for the {which} IMU only (repeatable)",
+        )
+    compare.add_argument(
+        "--time", type=float, nargs="+", required=True, metavar="T", help="times [s]"
+    )
+    compare.add_argument("--json", action="store_true", help="print JSON instead of a table")
+    compare.add_argument(
+        "--plot", type=Path, default=None, help="PNG: 1-sigma growth, log-log, to max(T)"
+    )
+    compare.set_defaults(handler=_cmd_compare)
+
+    mc = commands.add_parser(
+        "montecarlo", help="ensemble of the FMU's runs (one per seed) on dask.distributed"
+    )
     mc.add_argument("--runs", type=int, required=True, help="number of runs (seeds)")
     where = mc.add_mutually_exclusive_group()
     where.add_argument("--workers", type=int, default=2, help="LocalCluster worker processes")
     where.add_argument("--scheduler", default=None, help="address of a dask scheduler")
-    mc.add_argument("--fmu", type=Path, default=None, help=fmu_help)
+    mc.add_argument(
+        "--engine",
+        choices=("ensemble", "fmu"),
+        default=None,
+        help="ensemble: all runs of a chunk at once, each the FMU's path for its seed "
+        "(default); fmu: the real FMU through FMPy, run by run (default with --fmu)",
+    )
+    mc.add_argument("--fmu", type=Path, default=None, help="FMU file for --engine fmu")
     _add_model_options(mc)
     mc.add_argument("--stop", type=float, default=180.0, help="stop time [s] (180)")
-    mc.add_argument("--step", type=float, default=0.1, help="communication step [s] (0.1)")
+    mc.add_argument("--step", type=float, default=0.01, help="communication step [s] (0.01)")
+    mc.add_argument(
+        "--record-every",
+        type=int,
+        default=None,
+        metavar="K",
+        help="record every K-th step and the last (default: about 200 times per run)",
+    )
     mc.add_argument("--seed0", type=int, default=1, help="seed of run 0; run i uses seed0 + i")
     mc.add_argument("--plot", type=Path, default=None, help="PNG: sample vs predicted sigma")
     mc.add_argument("--out", type=Path, default=None, help="NetCDF file (h5netcdf)")
