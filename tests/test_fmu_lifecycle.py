@@ -245,8 +245,10 @@ def test_inputs_stay_settable_after_initialisation(fmu_path: Path) -> None:
 
 
 # -- finiteness guard ------------------------------------------------------------------------
-OVERFLOWING = {**NOISY, "vertical_channel": 1, "init.position_error.down": 1e300}
-"""The inertial vertical channel doubles its error every ~400 s: 20000 s overflow 1e300."""
+OVERFLOWING = {**NOISY, "vertical_channel": 1}
+HUGE_INPUT = {"accel.bias_input.z": 1e308}
+"""Inputs have no declared range (only finite): 1e308 m/s2 over 20000 s overflows dv_D, dp_D
+(a parameter cannot: the declared ranges keep every run of their values finite)."""
 
 
 @pytest.mark.parametrize(
@@ -262,11 +264,13 @@ def test_a_step_whose_result_is_not_finite_fails_and_leaves_the_state_as_before(
     with Instance(fmu_path) as fmu_instance:
         fmu_instance.initialise(OVERFLOWING)
         fmu_instance.run([0.5] * steps_before)
+        fmu_instance.set(HUGE_INPUT)
         _assert_step_discarded(fmu_instance, 20000.0)
+        fmu_instance.set({name: 0.0 for name in HUGE_INPUT})
         again = fmu_instance.run([1.0, 0.5, 0.5])  # the instance lives on, as if never tried
     message = fmu_instance.messages()[-1]
     assert message.startswith("doStep at t = ") and "the step's result is not finite" in message
-    assert "state position_error.down = inf" in message, message
+    assert "velocity_error.down = inf" in message or "position_error.down = inf" in message, message
     assert "the state is left as before the step" in message
     np.testing.assert_array_equal(again, expected)
     assert np.isfinite(again[:, column("position_error.down")]).all()

@@ -46,6 +46,7 @@ CORE_SOURCES = (
     "sins_linalg.c",
     "sins_expm.c",
     "sins_philox.c",
+    "sins_interface.c",
     "sins_params.c",
     "sins_model.c",
     "sins_discretize.c",
@@ -63,6 +64,7 @@ HEADERS = (
     "sins_linalg.h",
     "sins_expm.h",
     "sins_philox.h",
+    "sins_interface.h",
     "sins_params.h",
     "sins_model.h",
     "sins_discretize.h",
@@ -140,13 +142,15 @@ def _defined_string(source: str, macro: str) -> str:
 
 
 def fmi2_guid() -> str:
-    """The guid compiled into ``fmi2_sinserrors.c`` (its ``SINS_FMI2_GUID``)."""
-    return _defined_string("fmi2_sinserrors.c", "SINS_FMI2_GUID")
+    """The guid compiled into the FMI 2.0 FMU (``SINS_FMI2_GUID`` of the generated
+    ``sins_interface.h``)."""
+    return _defined_string("sins_interface.h", "SINS_FMI2_GUID")
 
 
 def fmi3_token() -> str:
-    """The instantiation token compiled into ``fmi3_sinserrors.c`` (``SINS_FMI3_TOKEN``)."""
-    return _defined_string("fmi3_sinserrors.c", "SINS_FMI3_TOKEN")
+    """The instantiation token compiled into the FMI 3.0 FMU (``SINS_FMI3_TOKEN`` of the
+    generated ``sins_interface.h``)."""
+    return _defined_string("sins_interface.h", "SINS_FMI3_TOKEN")
 
 
 def fmi2_model_description(guid: str, generation_date: str) -> str:
@@ -205,7 +209,15 @@ def _fmu_path(dest: Path | str | None, name: str) -> Path:
 
 
 def _fmu_binary(sources: tuple[str, ...], tmp: Path) -> Path:
-    """The FMU's shared library from ``sources`` (names in NATIVE_DIR), built in ``tmp``."""
+    """The FMU's shared library from ``sources`` (names in NATIVE_DIR), built in ``tmp``.
+
+    The generated C interface is rewritten first when the tables changed
+    (:mod:`sinsfmu.codegen`), so a build never compiles a stale one.
+    """
+    from .codegen import write
+
+    for path in write(NATIVE_DIR):
+        print(f"note: regenerated {path.name} from the parameter table", file=sys.stderr)
     library = tmp / f"{MODEL_IDENTIFIER}.so"
     return compile_shared([NATIVE_DIR / s for s in sources], library, [NATIVE_DIR, fmi_headers()])
 
