@@ -1,13 +1,16 @@
 /* FMI 2.0 co-simulation face of the native SinsErrors FMU.
  *
  * Same variables, value references, start values and capabilities as the Python FMU
- * (modelDescription/SinsErrors.xml) and the same error policy (sinserrors_slave.py, and
- * sins_instance.h): a bad parameter is logged (fmi2Error, category logStatusError, naming
- * the variable and its allowed range) in fmi2ExitInitializationMode, which still returns
- * fmi2OK; every fmi2DoStep then returns fmi2Error with the message logged. A NaN/Inf input
- * or h <= 0 makes fmi2DoStep return fmi2Error with a logged message naming it, the state
- * unchanged. Error messages always reach the logger; fmi2SetDebugLogging switches only the
- * informational ones (there are none yet). FMU states: the layout of sins_state.h. */
+ * (modelDescription/SinsErrors.xml). Life cycle and error policy: sins_instance.h. Each
+ * function is allowed in the phases of its MASK_ below (the Reference FMUs' masks, for a
+ * co-simulation FMU without asynchronous steps: stepComplete is step mode, and the error
+ * state is the one a failed fmi2ExitInitializationMode leaves); any other call returns
+ * fmi2Error with a logged message and changes nothing. A bad parameter makes
+ * fmi2ExitInitializationMode return fmi2Error (category logStatusError, naming the variable
+ * and its allowed range). A NaN/Inf input, h <= 0 or a non-finite result makes fmi2DoStep
+ * return fmi2Error with a logged message naming it, the state unchanged. Error messages
+ * always reach the logger; fmi2SetDebugLogging switches only the informational ones (there
+ * are none yet). FMU states: the layout of sins_state.h. */
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
@@ -19,6 +22,51 @@
 /* The native FMU's guid; the build copies it into modelDescription.xml. Change it with
  * every change of the interface. */
 #define SINS_FMI2_GUID "{5f3b1c62-8a7e-4d51-9c1e-2b7f0d9a4e11}"
+
+/* The phases each function may be called in (sins_instance.h). */
+#define I_ SINS_IN(SINS_PHASE_INSTANTIATED)
+#define N_ SINS_IN(SINS_PHASE_INITIALIZATION)
+#define S_ SINS_IN(SINS_PHASE_STEP)
+#define T_ SINS_IN(SINS_PHASE_TERMINATED)
+#define E_ SINS_IN(SINS_PHASE_ERROR)
+#define MASK_fmi2SetDebugLogging SINS_ANY_PHASE
+#define MASK_fmi2SetupExperiment I_
+#define MASK_fmi2EnterInitializationMode I_
+#define MASK_fmi2ExitInitializationMode N_
+#define MASK_fmi2Terminate S_
+#define MASK_fmi2Reset SINS_ANY_PHASE
+#define MASK_fmi2GetReal (N_ | S_ | T_ | E_)
+#define MASK_fmi2GetInteger MASK_fmi2GetReal
+#define MASK_fmi2GetBoolean MASK_fmi2GetReal
+#define MASK_fmi2GetString MASK_fmi2GetReal
+#define MASK_fmi2SetReal (I_ | N_ | S_)
+#define MASK_fmi2SetInteger (I_ | N_ | S_)
+#define MASK_fmi2SetBoolean MASK_fmi2SetInteger
+#define MASK_fmi2SetString MASK_fmi2SetInteger
+/* the standard: a state is taken in a non-erroneous state; restoring one leaves any */
+#define MASK_fmi2GetFMUstate (I_ | N_ | S_ | T_)
+#define MASK_fmi2SetFMUstate SINS_ANY_PHASE
+#define MASK_fmi2FreeFMUstate SINS_ANY_PHASE
+#define MASK_fmi2SerializedFMUstateSize SINS_ANY_PHASE
+#define MASK_fmi2SerializeFMUstate SINS_ANY_PHASE
+#define MASK_fmi2DeSerializeFMUstate SINS_ANY_PHASE
+#define MASK_fmi2SetRealInputDerivatives (I_ | N_ | S_)
+#define MASK_fmi2GetRealOutputDerivatives (S_ | T_ | E_)
+#define MASK_fmi2DoStep S_
+#define MASK_fmi2GetStatus (S_ | T_)
+#define MASK_fmi2GetRealStatus MASK_fmi2GetStatus
+#define MASK_fmi2GetIntegerStatus MASK_fmi2GetStatus
+#define MASK_fmi2GetBooleanStatus MASK_fmi2GetStatus
+#define MASK_fmi2GetStringStatus MASK_fmi2GetStatus
+
+/* Return fmi2Error (a logged message) unless instance c may call function F now. */
+#define ASSERT_PHASE(c, F)                                                                     \
+    if ((c) == NULL) {                                                                         \
+        return fmi2Error;                                                                      \
+    }                                                                                          \
+    if (sins_instance_allowed(&((Instance *)(c))->core, MASK_##F, #F) != SINS_OK) {            \
+        return status_of((Instance *)(c), SINS_ERROR);                                         \
+    }
 
 typedef struct {
     fmi2CallbackLogger logger;
@@ -70,8 +118,9 @@ static fmi2Status status_of(Instance *inst, int result)
 {
     if (result != SINS_OK) {
         log_text(inst, fmi2Error, "logStatusError", inst->core.message);
+        return fmi2Error;
     }
-    return result == SINS_ERROR ? fmi2Error : fmi2OK;
+    return fmi2OK;
 }
 
 /* -- common functions -------------------------------------------------------------------- */
@@ -84,9 +133,7 @@ fmi2Status fmi2SetDebugLogging(fmi2Component c, fmi2Boolean loggingOn, size_t nC
 {
     Instance *inst = (Instance *)c;
     size_t i, k;
-    if (inst == NULL) {
-        return fmi2Error;
-    }
+    ASSERT_PHASE(c, fmi2SetDebugLogging)
     for (i = 0; i < nCategories; ++i) {
         int known = 0;
         for (k = 0; k < sizeof CATEGORIES / sizeof CATEGORIES[0]; ++k) {
@@ -159,14 +206,13 @@ fmi2Status fmi2SetupExperiment(fmi2Component c, fmi2Boolean toleranceDefined,
     (void)startTime;
     (void)stopTimeDefined;
     (void)stopTime;
-    return c != NULL ? fmi2OK : fmi2Error;
+    ASSERT_PHASE(c, fmi2SetupExperiment)
+    return fmi2OK;
 }
 
 fmi2Status fmi2EnterInitializationMode(fmi2Component c)
 {
-    if (c == NULL) {
-        return fmi2Error;
-    }
+    ASSERT_PHASE(c, fmi2EnterInitializationMode)
     sins_instance_enter_initialization(&((Instance *)c)->core);
     return fmi2OK;
 }
@@ -174,34 +220,29 @@ fmi2Status fmi2EnterInitializationMode(fmi2Component c)
 fmi2Status fmi2ExitInitializationMode(fmi2Component c)
 {
     Instance *inst = (Instance *)c;
-    if (inst == NULL) {
-        return fmi2Error;
-    }
+    ASSERT_PHASE(c, fmi2ExitInitializationMode)
     return status_of(inst, sins_instance_exit_initialization(&inst->core));
 }
 
 fmi2Status fmi2Terminate(fmi2Component c)
 {
-    if (c == NULL) {
-        return fmi2Error;
-    }
+    ASSERT_PHASE(c, fmi2Terminate)
     sins_instance_terminate(&((Instance *)c)->core);
     return fmi2OK;
 }
 
 fmi2Status fmi2Reset(fmi2Component c)
 {
-    if (c == NULL) {
-        return fmi2Error;
-    }
+    ASSERT_PHASE(c, fmi2Reset)
     sins_instance_init(&((Instance *)c)->core);
     return fmi2OK;
 }
 
 /* -- getters and setters ------------------------------------------------------------------ */
-#define CHECK_ARRAYS(inst, vr, nvr, value)                                                     \
-    if ((inst) == NULL || ((nvr) > 0 && ((vr) == NULL || (value) == NULL))) {                 \
-        return fmi2Error;                                                                      \
+#define CHECK_ARRAYS(inst, F, vr, nvr, value)                                                  \
+    ASSERT_PHASE(inst, F)                                                                      \
+    if ((nvr) > 0 && ((vr) == NULL || (value) == NULL)) {                                     \
+        return error(inst, #F, "a value reference or value array is NULL");                   \
     }
 
 fmi2Status fmi2GetReal(fmi2Component c, const fmi2ValueReference vr[], size_t nvr,
@@ -209,7 +250,7 @@ fmi2Status fmi2GetReal(fmi2Component c, const fmi2ValueReference vr[], size_t nv
 {
     Instance *inst = (Instance *)c;
     size_t i;
-    CHECK_ARRAYS(inst, vr, nvr, value)
+    CHECK_ARRAYS(inst, fmi2GetReal, vr, nvr, value)
     for (i = 0; i < nvr; ++i) {
         if (sins_instance_get_real(&inst->core, vr[i], &value[i]) != SINS_OK) {
             return status_of(inst, SINS_ERROR);
@@ -223,7 +264,7 @@ fmi2Status fmi2GetInteger(fmi2Component c, const fmi2ValueReference vr[], size_t
 {
     Instance *inst = (Instance *)c;
     size_t i;
-    CHECK_ARRAYS(inst, vr, nvr, value)
+    CHECK_ARRAYS(inst, fmi2GetInteger, vr, nvr, value)
     for (i = 0; i < nvr; ++i) {
         int v;
         if (sins_instance_get_integer(&inst->core, vr[i], &v) != SINS_OK) {
@@ -239,7 +280,7 @@ fmi2Status fmi2GetBoolean(fmi2Component c, const fmi2ValueReference vr[], size_t
 {
     Instance *inst = (Instance *)c;
     size_t i;
-    CHECK_ARRAYS(inst, vr, nvr, value)
+    CHECK_ARRAYS(inst, fmi2GetBoolean, vr, nvr, value)
     for (i = 0; i < nvr; ++i) {
         int v;
         if (sins_instance_get_boolean(&inst->core, vr[i], &v) != SINS_OK) {
@@ -255,9 +296,7 @@ fmi2Status fmi2GetString(fmi2Component c, const fmi2ValueReference vr[], size_t 
 {
     (void)vr;
     (void)value;
-    if (c == NULL) {
-        return fmi2Error;
-    }
+    ASSERT_PHASE(c, fmi2GetString)
     return nvr == 0 ? fmi2OK : error((Instance *)c, "fmi2GetString", "SinsErrors has no String");
 }
 
@@ -266,7 +305,7 @@ fmi2Status fmi2SetReal(fmi2Component c, const fmi2ValueReference vr[], size_t nv
 {
     Instance *inst = (Instance *)c;
     size_t i;
-    CHECK_ARRAYS(inst, vr, nvr, value)
+    CHECK_ARRAYS(inst, fmi2SetReal, vr, nvr, value)
     for (i = 0; i < nvr; ++i) {
         if (sins_instance_set_real(&inst->core, vr[i], value[i]) != SINS_OK) {
             return status_of(inst, SINS_ERROR);
@@ -280,7 +319,7 @@ fmi2Status fmi2SetInteger(fmi2Component c, const fmi2ValueReference vr[], size_t
 {
     Instance *inst = (Instance *)c;
     size_t i;
-    CHECK_ARRAYS(inst, vr, nvr, value)
+    CHECK_ARRAYS(inst, fmi2SetInteger, vr, nvr, value)
     for (i = 0; i < nvr; ++i) {
         if (sins_instance_set_integer(&inst->core, vr[i], value[i]) != SINS_OK) {
             return status_of(inst, SINS_ERROR);
@@ -294,7 +333,7 @@ fmi2Status fmi2SetBoolean(fmi2Component c, const fmi2ValueReference vr[], size_t
 {
     Instance *inst = (Instance *)c;
     size_t i;
-    CHECK_ARRAYS(inst, vr, nvr, value)
+    CHECK_ARRAYS(inst, fmi2SetBoolean, vr, nvr, value)
     for (i = 0; i < nvr; ++i) {
         if (sins_instance_set_boolean(&inst->core, vr[i], value[i] != fmi2False) != SINS_OK) {
             return status_of(inst, SINS_ERROR);
@@ -308,9 +347,7 @@ fmi2Status fmi2SetString(fmi2Component c, const fmi2ValueReference vr[], size_t 
 {
     (void)vr;
     (void)value;
-    if (c == NULL) {
-        return fmi2Error;
-    }
+    ASSERT_PHASE(c, fmi2SetString)
     return nvr == 0 ? fmi2OK : error((Instance *)c, "fmi2SetString", "SinsErrors has no String");
 }
 
@@ -327,8 +364,9 @@ fmi2Status fmi2GetFMUstate(fmi2Component c, fmi2FMUstate *FMUstate)
 {
     Instance *inst = (Instance *)c;
     StateBlob *blob;
-    if (inst == NULL || FMUstate == NULL) {
-        return fmi2Error;
+    ASSERT_PHASE(c, fmi2GetFMUstate)
+    if (FMUstate == NULL) {
+        return error(inst, "fmi2GetFMUstate", "FMUstate is NULL");
     }
     blob = (StateBlob *)*FMUstate; /* an earlier state is overwritten in place */
     if (blob == NULL) {
@@ -352,9 +390,7 @@ fmi2Status fmi2SetFMUstate(fmi2Component c, fmi2FMUstate FMUstate)
 {
     Instance *inst = (Instance *)c;
     const StateBlob *blob = (const StateBlob *)FMUstate;
-    if (inst == NULL) {
-        return fmi2Error;
-    }
+    ASSERT_PHASE(c, fmi2SetFMUstate)
     if (blob == NULL) {
         return error(inst, "fmi2SetFMUstate", "no state given");
     }
@@ -363,7 +399,7 @@ fmi2Status fmi2SetFMUstate(fmi2Component c, fmi2FMUstate FMUstate)
 
 fmi2Status fmi2FreeFMUstate(fmi2Component c, fmi2FMUstate *FMUstate)
 {
-    (void)c;
+    ASSERT_PHASE(c, fmi2FreeFMUstate)
     if (FMUstate != NULL) {
         free_blob((StateBlob *)*FMUstate);
         *FMUstate = NULL;
@@ -374,8 +410,9 @@ fmi2Status fmi2FreeFMUstate(fmi2Component c, fmi2FMUstate *FMUstate)
 fmi2Status fmi2SerializedFMUstateSize(fmi2Component c, fmi2FMUstate FMUstate, size_t *size)
 {
     const StateBlob *blob = (const StateBlob *)FMUstate;
-    if (c == NULL || blob == NULL || size == NULL) {
-        return fmi2Error;
+    ASSERT_PHASE(c, fmi2SerializedFMUstateSize)
+    if (blob == NULL || size == NULL) {
+        return error((Instance *)c, "fmi2SerializedFMUstateSize", "no state or size given");
     }
     *size = blob->size;
     return fmi2OK;
@@ -386,8 +423,9 @@ fmi2Status fmi2SerializeFMUstate(fmi2Component c, fmi2FMUstate FMUstate,
 {
     Instance *inst = (Instance *)c;
     const StateBlob *blob = (const StateBlob *)FMUstate;
-    if (inst == NULL || blob == NULL || serializedState == NULL) {
-        return fmi2Error;
+    ASSERT_PHASE(c, fmi2SerializeFMUstate)
+    if (blob == NULL || serializedState == NULL) {
+        return error(inst, "fmi2SerializeFMUstate", "no state or buffer given");
     }
     if (size < blob->size) {
         return error(inst, "fmi2SerializeFMUstate", "buffer too small");
@@ -402,8 +440,9 @@ fmi2Status fmi2DeSerializeFMUstate(fmi2Component c, const fmi2Byte serializedSta
     Instance *inst = (Instance *)c;
     StateBlob *blob;
     char why[400], text[450];
-    if (inst == NULL || FMUstate == NULL) {
-        return fmi2Error;
+    ASSERT_PHASE(c, fmi2DeSerializeFMUstate)
+    if (FMUstate == NULL) {
+        return error(inst, "fmi2DeSerializeFMUstate", "FMUstate is NULL");
     }
     if (sins_state_check((const unsigned char *)serializedState, size, why, sizeof why) != 0) {
         snprintf(text, sizeof text, "rejected state: %s", why);
@@ -447,9 +486,7 @@ fmi2Status fmi2SetRealInputDerivatives(fmi2Component c, const fmi2ValueReference
     (void)vr;
     (void)order;
     (void)value;
-    if (c == NULL) {
-        return fmi2Error;
-    }
+    ASSERT_PHASE(c, fmi2SetRealInputDerivatives)
     return nvr == 0 ? fmi2OK
                     : error((Instance *)c, "fmi2SetRealInputDerivatives",
                             "inputs are held over each step (canInterpolateInputs is false)");
@@ -462,9 +499,7 @@ fmi2Status fmi2GetRealOutputDerivatives(fmi2Component c, const fmi2ValueReferenc
     (void)vr;
     (void)order;
     (void)value;
-    if (c == NULL) {
-        return fmi2Error;
-    }
+    ASSERT_PHASE(c, fmi2GetRealOutputDerivatives)
     return nvr == 0 ? fmi2OK
                     : error((Instance *)c, "fmi2GetRealOutputDerivatives",
                             "not provided (maxOutputDerivativeOrder is 0)");
@@ -475,9 +510,7 @@ fmi2Status fmi2DoStep(fmi2Component c, fmi2Real currentCommunicationPoint,
 {
     Instance *inst = (Instance *)c;
     (void)noSetFMUStatePriorToCurrentPoint;
-    if (inst == NULL) {
-        return fmi2Error;
-    }
+    ASSERT_PHASE(c, fmi2DoStep)
     return status_of(inst, sins_instance_do_step(&inst->core, currentCommunicationPoint,
                                                  communicationStepSize));
 }
@@ -492,9 +525,6 @@ fmi2Status fmi2CancelStep(fmi2Component c)
 
 static fmi2Status no_status(fmi2Component c, const char *function)
 {
-    if (c == NULL) {
-        return fmi2Error;
-    }
     log_text((Instance *)c, fmi2Discard, "logStatusDiscard", function);
     return fmi2Discard; /* no asynchronous step, so no step status to report */
 }
@@ -503,14 +533,16 @@ fmi2Status fmi2GetStatus(fmi2Component c, const fmi2StatusKind s, fmi2Status *va
 {
     (void)s;
     (void)value;
+    ASSERT_PHASE(c, fmi2GetStatus)
     return no_status(c, "fmi2GetStatus: doStep is never asynchronous");
 }
 
 fmi2Status fmi2GetRealStatus(fmi2Component c, const fmi2StatusKind s, fmi2Real *value)
 {
     Instance *inst = (Instance *)c;
-    if (inst != NULL && s == fmi2LastSuccessfulTime && value != NULL) {
-        *value = inst->core.model.has_run ? inst->core.model.run.time : 0.0;
+    ASSERT_PHASE(c, fmi2GetRealStatus)
+    if (s == fmi2LastSuccessfulTime && value != NULL) {
+        *value = sins_instance_time(&inst->core);
         return fmi2OK;
     }
     return no_status(c, "fmi2GetRealStatus: only fmi2LastSuccessfulTime is available");
@@ -520,6 +552,7 @@ fmi2Status fmi2GetIntegerStatus(fmi2Component c, const fmi2StatusKind s, fmi2Int
 {
     (void)s;
     (void)value;
+    ASSERT_PHASE(c, fmi2GetIntegerStatus)
     return no_status(c, "fmi2GetIntegerStatus: doStep is never asynchronous");
 }
 
@@ -527,6 +560,7 @@ fmi2Status fmi2GetBooleanStatus(fmi2Component c, const fmi2StatusKind s, fmi2Boo
 {
     (void)s;
     (void)value;
+    ASSERT_PHASE(c, fmi2GetBooleanStatus)
     return no_status(c, "fmi2GetBooleanStatus: doStep is never asynchronous");
 }
 
@@ -534,6 +568,7 @@ fmi2Status fmi2GetStringStatus(fmi2Component c, const fmi2StatusKind s, fmi2Stri
 {
     (void)s;
     (void)value;
+    ASSERT_PHASE(c, fmi2GetStringStatus)
     return no_status(c, "fmi2GetStringStatus: doStep is never asynchronous");
 }
 

@@ -2,10 +2,13 @@
  *
  * The variables and value references of the FMI 2.0 FMU (mode, vertical_channel and seed
  * are Int32, noise_enabled Boolean, all others Float64), plus the independent variable
- * time (value reference 73); the same error policy (sins_instance.h): a bad parameter is
- * logged in fmi3ExitInitializationMode, which returns fmi3OK, and every fmi3DoStep then
- * fails; a NaN/Inf input or h <= 0 fails fmi3DoStep with a message, state unchanged.
- * FMU states: the layout of sins_state.h (the same bytes as the FMI 2.0 FMU). */
+ * time (value reference 73); the life cycle and error policy of sins_instance.h. Each
+ * function is allowed in the phases of its MASK_ (fmi3_face.h; the Reference FMUs' masks
+ * for a co-simulation FMU without Event Mode); any other call returns fmi3Error with a
+ * logged message and changes nothing. A bad parameter makes fmi3ExitInitializationMode
+ * return fmi3Error with the message; a NaN/Inf input, h <= 0 or a non-finite result fails
+ * fmi3DoStep with a message, state unchanged. FMU states: the layout of sins_state.h (the
+ * same bytes as the FMI 2.0 FMU). */
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
@@ -41,14 +44,24 @@ static fmi3Status status_of(Fmi3Instance *inst, int result)
 {
     if (result != SINS_OK) {
         log_text(inst, fmi3Error, "logStatusError", inst->core.message);
+        return fmi3Error;
     }
-    return result == SINS_ERROR ? fmi3Error : fmi3OK;
+    return fmi3OK;
 }
 
-fmi3Status sins_fmi3_unsupported(fmi3Instance instance, const char *function, size_t count,
-                                 const char *why)
+fmi3Status sins_fmi3_allowed(fmi3Instance instance, unsigned mask, const char *function)
 {
-    if (instance == NULL) {
+    Fmi3Instance *inst = (Fmi3Instance *)instance;
+    if (inst == NULL) {
+        return fmi3Error;
+    }
+    return status_of(inst, sins_instance_allowed(&inst->core, mask, function));
+}
+
+fmi3Status sins_fmi3_unsupported(fmi3Instance instance, unsigned mask, const char *function,
+                                 size_t count, const char *why)
+{
+    if (sins_fmi3_allowed(instance, mask, function) != fmi3OK) {
         return fmi3Error;
     }
     return count == 0 ? fmi3OK : error((Fmi3Instance *)instance, function, why);
@@ -61,9 +74,7 @@ fmi3Status fmi3SetDebugLogging(fmi3Instance instance, fmi3Boolean loggingOn, siz
 {
     (void)nCategories;
     (void)categories;
-    if (instance == NULL) {
-        return fmi3Error;
-    }
+    ASSERT_PHASE(instance, fmi3SetDebugLogging)
     ((Fmi3Instance *)instance)->logging_on = loggingOn ? 1 : 0;
     return fmi3OK;
 }
@@ -116,9 +127,7 @@ fmi3Status fmi3EnterInitializationMode(fmi3Instance instance, fmi3Boolean tolera
     (void)startTime;
     (void)stopTimeDefined;
     (void)stopTime;
-    if (instance == NULL) {
-        return fmi3Error;
-    }
+    ASSERT_PHASE(instance, fmi3EnterInitializationMode)
     sins_instance_enter_initialization(&((Fmi3Instance *)instance)->core);
     return fmi3OK;
 }
@@ -126,39 +135,34 @@ fmi3Status fmi3EnterInitializationMode(fmi3Instance instance, fmi3Boolean tolera
 fmi3Status fmi3ExitInitializationMode(fmi3Instance instance)
 {
     Fmi3Instance *inst = (Fmi3Instance *)instance;
-    if (inst == NULL) {
-        return fmi3Error;
-    }
+    ASSERT_PHASE(instance, fmi3ExitInitializationMode)
     return status_of(inst, sins_instance_exit_initialization(&inst->core));
 }
 
 fmi3Status fmi3EnterStepMode(fmi3Instance instance)
 {
-    return instance != NULL ? fmi3OK : fmi3Error; /* exitInitializationMode entered it */
+    ASSERT_PHASE(instance, fmi3EnterStepMode) /* never: there is no Event Mode */
+    return fmi3OK;
 }
 
 fmi3Status fmi3Terminate(fmi3Instance instance)
 {
-    if (instance == NULL) {
-        return fmi3Error;
-    }
+    ASSERT_PHASE(instance, fmi3Terminate)
     sins_instance_terminate(&((Fmi3Instance *)instance)->core);
     return fmi3OK;
 }
 
 fmi3Status fmi3Reset(fmi3Instance instance)
 {
-    if (instance == NULL) {
-        return fmi3Error;
-    }
+    ASSERT_PHASE(instance, fmi3Reset)
     sins_instance_init(&((Fmi3Instance *)instance)->core);
     return fmi3OK;
 }
 
-#define CHECK_ARRAYS(inst, vr, nvr, values, nValues)                                           \
-    if ((inst) == NULL || ((nvr) > 0 && ((vr) == NULL || (values) == NULL)) ||                \
-        (nValues) < (nvr)) {                                                                   \
-        return fmi3Error;                                                                      \
+#define CHECK_ARRAYS(inst, F, vr, nvr, values, nValues)                                        \
+    ASSERT_PHASE(inst, F)                                                                      \
+    if (((nvr) > 0 && ((vr) == NULL || (values) == NULL)) || (nValues) < (nvr)) {             \
+        return error(inst, #F, "NULL arrays, or fewer values than value references");          \
     }
 
 fmi3Status fmi3GetFloat64(fmi3Instance instance, const fmi3ValueReference valueReferences[],
@@ -166,10 +170,10 @@ fmi3Status fmi3GetFloat64(fmi3Instance instance, const fmi3ValueReference valueR
 {
     Fmi3Instance *inst = (Fmi3Instance *)instance;
     size_t i;
-    CHECK_ARRAYS(inst, valueReferences, nValueReferences, values, nValues)
+    CHECK_ARRAYS(inst, fmi3GetFloat64, valueReferences, nValueReferences, values, nValues)
     for (i = 0; i < nValueReferences; ++i) {
         if (valueReferences[i] == SINS_VR_TIME) {
-            values[i] = inst->core.model.has_run ? inst->core.model.run.time : 0.0;
+            values[i] = sins_instance_time(&inst->core);
         } else if (sins_instance_get_real(&inst->core, valueReferences[i], &values[i]) !=
                    SINS_OK) {
             return status_of(inst, SINS_ERROR);
@@ -183,7 +187,7 @@ fmi3Status fmi3SetFloat64(fmi3Instance instance, const fmi3ValueReference valueR
 {
     Fmi3Instance *inst = (Fmi3Instance *)instance;
     size_t i;
-    CHECK_ARRAYS(inst, valueReferences, nValueReferences, values, nValues)
+    CHECK_ARRAYS(inst, fmi3SetFloat64, valueReferences, nValueReferences, values, nValues)
     for (i = 0; i < nValueReferences; ++i) {
         if (sins_instance_set_real(&inst->core, valueReferences[i], values[i]) != SINS_OK) {
             return status_of(inst, SINS_ERROR);
@@ -197,7 +201,7 @@ fmi3Status fmi3GetInt32(fmi3Instance instance, const fmi3ValueReference valueRef
 {
     Fmi3Instance *inst = (Fmi3Instance *)instance;
     size_t i;
-    CHECK_ARRAYS(inst, valueReferences, nValueReferences, values, nValues)
+    CHECK_ARRAYS(inst, fmi3GetInt32, valueReferences, nValueReferences, values, nValues)
     for (i = 0; i < nValueReferences; ++i) {
         int v;
         if (sins_instance_get_integer(&inst->core, valueReferences[i], &v) != SINS_OK) {
@@ -213,7 +217,7 @@ fmi3Status fmi3SetInt32(fmi3Instance instance, const fmi3ValueReference valueRef
 {
     Fmi3Instance *inst = (Fmi3Instance *)instance;
     size_t i;
-    CHECK_ARRAYS(inst, valueReferences, nValueReferences, values, nValues)
+    CHECK_ARRAYS(inst, fmi3SetInt32, valueReferences, nValueReferences, values, nValues)
     for (i = 0; i < nValueReferences; ++i) {
         if (sins_instance_set_integer(&inst->core, valueReferences[i], values[i]) != SINS_OK) {
             return status_of(inst, SINS_ERROR);
@@ -227,7 +231,7 @@ fmi3Status fmi3GetBoolean(fmi3Instance instance, const fmi3ValueReference valueR
 {
     Fmi3Instance *inst = (Fmi3Instance *)instance;
     size_t i;
-    CHECK_ARRAYS(inst, valueReferences, nValueReferences, values, nValues)
+    CHECK_ARRAYS(inst, fmi3GetBoolean, valueReferences, nValueReferences, values, nValues)
     for (i = 0; i < nValueReferences; ++i) {
         int v;
         if (sins_instance_get_boolean(&inst->core, valueReferences[i], &v) != SINS_OK) {
@@ -243,7 +247,7 @@ fmi3Status fmi3SetBoolean(fmi3Instance instance, const fmi3ValueReference valueR
 {
     Fmi3Instance *inst = (Fmi3Instance *)instance;
     size_t i;
-    CHECK_ARRAYS(inst, valueReferences, nValueReferences, values, nValues)
+    CHECK_ARRAYS(inst, fmi3SetBoolean, valueReferences, nValueReferences, values, nValues)
     for (i = 0; i < nValueReferences; ++i) {
         if (sins_instance_set_boolean(&inst->core, valueReferences[i], values[i] ? 1 : 0) !=
             SINS_OK) {
@@ -262,9 +266,7 @@ fmi3Status fmi3DoStep(fmi3Instance instance, fmi3Float64 currentCommunicationPoi
     Fmi3Instance *inst = (Fmi3Instance *)instance;
     fmi3Status status;
     (void)noSetFMUStatePriorToCurrentPoint;
-    if (inst == NULL) {
-        return fmi3Error;
-    }
+    ASSERT_PHASE(instance, fmi3DoStep)
     status = status_of(inst, sins_instance_do_step(&inst->core, currentCommunicationPoint,
                                                    communicationStepSize));
     if (eventHandlingNeeded != NULL) {
@@ -288,8 +290,9 @@ fmi3Status fmi3GetFMUState(fmi3Instance instance, fmi3FMUState *FMUState)
 {
     Fmi3Instance *inst = (Fmi3Instance *)instance;
     StateBlob *blob;
-    if (inst == NULL || FMUState == NULL) {
-        return fmi3Error;
+    ASSERT_PHASE(instance, fmi3GetFMUState)
+    if (FMUState == NULL) {
+        return error(inst, "fmi3GetFMUState", "FMUState is NULL");
     }
     blob = (StateBlob *)*FMUState; /* an earlier state is overwritten in place */
     if (blob == NULL && (blob = calloc(1, sizeof *blob)) == NULL) {
@@ -310,24 +313,28 @@ fmi3Status fmi3SetFMUState(fmi3Instance instance, fmi3FMUState FMUState)
 {
     Fmi3Instance *inst = (Fmi3Instance *)instance;
     const StateBlob *blob = (const StateBlob *)FMUState;
-    if (inst == NULL) {
-        return fmi3Error;
-    }
+    ASSERT_PHASE(instance, fmi3SetFMUState)
     if (blob == NULL) {
         return error(inst, "fmi3SetFMUState", "no state given");
     }
     return status_of(inst, sins_instance_restore(&inst->core, blob->bytes, blob->size));
 }
 
-fmi3Status fmi3FreeFMUState(fmi3Instance instance, fmi3FMUState *FMUState)
+/* Free a blob; also for deserialize replacing one (no phase check there). */
+static void free_state(fmi3FMUState *FMUState)
 {
-    (void)instance;
     if (FMUState != NULL && *FMUState != NULL) {
         StateBlob *blob = (StateBlob *)*FMUState;
         free(blob->bytes);
         free(blob);
         *FMUState = NULL;
     }
+}
+
+fmi3Status fmi3FreeFMUState(fmi3Instance instance, fmi3FMUState *FMUState)
+{
+    ASSERT_PHASE(instance, fmi3FreeFMUState)
+    free_state(FMUState);
     return fmi3OK;
 }
 
@@ -335,8 +342,10 @@ fmi3Status fmi3SerializedFMUStateSize(fmi3Instance instance, fmi3FMUState FMUSta
                                       size_t *size)
 {
     const StateBlob *blob = (const StateBlob *)FMUState;
-    if (instance == NULL || blob == NULL || size == NULL) {
-        return fmi3Error;
+    ASSERT_PHASE(instance, fmi3SerializedFMUStateSize)
+    if (blob == NULL || size == NULL) {
+        return error((Fmi3Instance *)instance, "fmi3SerializedFMUStateSize",
+                     "no state or size given");
     }
     *size = blob->size;
     return fmi3OK;
@@ -346,8 +355,10 @@ fmi3Status fmi3SerializeFMUState(fmi3Instance instance, fmi3FMUState FMUState,
                                  fmi3Byte serializedState[], size_t size)
 {
     const StateBlob *blob = (const StateBlob *)FMUState;
-    if (instance == NULL || blob == NULL || serializedState == NULL) {
-        return fmi3Error;
+    ASSERT_PHASE(instance, fmi3SerializeFMUState)
+    if (blob == NULL || serializedState == NULL) {
+        return error((Fmi3Instance *)instance, "fmi3SerializeFMUState",
+                     "no state or buffer given");
     }
     if (size < blob->size) {
         return error((Fmi3Instance *)instance, "fmi3SerializeFMUState", "buffer too small");
@@ -362,8 +373,9 @@ fmi3Status fmi3DeserializeFMUState(fmi3Instance instance, const fmi3Byte seriali
     Fmi3Instance *inst = (Fmi3Instance *)instance;
     StateBlob *blob;
     char why[400], text[450];
-    if (inst == NULL || FMUState == NULL) {
-        return fmi3Error;
+    ASSERT_PHASE(instance, fmi3DeserializeFMUState)
+    if (FMUState == NULL) {
+        return error(inst, "fmi3DeserializeFMUState", "FMUState is NULL");
     }
     if (sins_state_check((const unsigned char *)serializedState, size, why, sizeof why) != 0) {
         snprintf(text, sizeof text, "rejected state: %s", why);
@@ -376,7 +388,7 @@ fmi3Status fmi3DeserializeFMUState(fmi3Instance instance, const fmi3Byte seriali
     }
     memcpy(blob->bytes, serializedState, size);
     blob->size = size;
-    fmi3FreeFMUState(instance, FMUState);
+    free_state(FMUState);
     *FMUState = blob;
     return fmi3OK;
 }

@@ -56,7 +56,7 @@ fmi3Instance fmi3InstantiateScheduledExecution(
 
 fmi3Status fmi3EnterEventMode(fmi3Instance instance)
 {
-    return sins_fmi3_unsupported(instance, "fmi3EnterEventMode", 1,
+    return sins_fmi3_unsupported(instance, SINS_ANY_PHASE, "fmi3EnterEventMode", 1,
                                  "SinsErrors has no event mode");
 }
 
@@ -71,7 +71,7 @@ fmi3Status fmi3GetFloat32(
     (void)nValueReferences;
     (void)values;
     (void)nValues;
-    return sins_fmi3_unsupported(instance, "fmi3GetFloat32", nValueReferences,
+    return sins_fmi3_unsupported(instance, MASK_GET, "fmi3GetFloat32", nValueReferences,
                                  "SinsErrors has no Float32 variables");
 }
 
@@ -86,7 +86,7 @@ fmi3Status fmi3GetInt8(
     (void)nValueReferences;
     (void)values;
     (void)nValues;
-    return sins_fmi3_unsupported(instance, "fmi3GetInt8", nValueReferences,
+    return sins_fmi3_unsupported(instance, MASK_GET, "fmi3GetInt8", nValueReferences,
                                  "SinsErrors has no Int8 variables");
 }
 
@@ -101,7 +101,7 @@ fmi3Status fmi3GetUInt8(
     (void)nValueReferences;
     (void)values;
     (void)nValues;
-    return sins_fmi3_unsupported(instance, "fmi3GetUInt8", nValueReferences,
+    return sins_fmi3_unsupported(instance, MASK_GET, "fmi3GetUInt8", nValueReferences,
                                  "SinsErrors has no UInt8 variables");
 }
 
@@ -116,7 +116,7 @@ fmi3Status fmi3GetInt16(
     (void)nValueReferences;
     (void)values;
     (void)nValues;
-    return sins_fmi3_unsupported(instance, "fmi3GetInt16", nValueReferences,
+    return sins_fmi3_unsupported(instance, MASK_GET, "fmi3GetInt16", nValueReferences,
                                  "SinsErrors has no Int16 variables");
 }
 
@@ -131,7 +131,7 @@ fmi3Status fmi3GetUInt16(
     (void)nValueReferences;
     (void)values;
     (void)nValues;
-    return sins_fmi3_unsupported(instance, "fmi3GetUInt16", nValueReferences,
+    return sins_fmi3_unsupported(instance, MASK_GET, "fmi3GetUInt16", nValueReferences,
                                  "SinsErrors has no UInt16 variables");
 }
 
@@ -146,7 +146,7 @@ fmi3Status fmi3GetUInt32(
     (void)nValueReferences;
     (void)values;
     (void)nValues;
-    return sins_fmi3_unsupported(instance, "fmi3GetUInt32", nValueReferences,
+    return sins_fmi3_unsupported(instance, MASK_GET, "fmi3GetUInt32", nValueReferences,
                                  "SinsErrors has no UInt32 variables");
 }
 
@@ -161,7 +161,7 @@ fmi3Status fmi3GetInt64(
     (void)nValueReferences;
     (void)values;
     (void)nValues;
-    return sins_fmi3_unsupported(instance, "fmi3GetInt64", nValueReferences,
+    return sins_fmi3_unsupported(instance, MASK_GET, "fmi3GetInt64", nValueReferences,
                                  "SinsErrors has no Int64 variables");
 }
 
@@ -176,7 +176,7 @@ fmi3Status fmi3GetUInt64(
     (void)nValueReferences;
     (void)values;
     (void)nValues;
-    return sins_fmi3_unsupported(instance, "fmi3GetUInt64", nValueReferences,
+    return sins_fmi3_unsupported(instance, MASK_GET, "fmi3GetUInt64", nValueReferences,
                                  "SinsErrors has no UInt64 variables");
 }
 
@@ -191,7 +191,7 @@ fmi3Status fmi3GetString(
     (void)nValueReferences;
     (void)values;
     (void)nValues;
-    return sins_fmi3_unsupported(instance, "fmi3GetString", nValueReferences,
+    return sins_fmi3_unsupported(instance, MASK_GET, "fmi3GetString", nValueReferences,
                                  "SinsErrors has no String variables");
 }
 
@@ -208,7 +208,7 @@ fmi3Status fmi3GetBinary(
     (void)valueSizes;
     (void)values;
     (void)nValues;
-    return sins_fmi3_unsupported(instance, "fmi3GetBinary", nValueReferences,
+    return sins_fmi3_unsupported(instance, MASK_GET, "fmi3GetBinary", nValueReferences,
                                  "SinsErrors has no Binary variables");
 }
 
@@ -221,7 +221,7 @@ fmi3Status fmi3GetClock(
     (void)valueReferences;
     (void)nValueReferences;
     (void)values;
-    return sins_fmi3_unsupported(instance, "fmi3GetClock", 1,
+    return sins_fmi3_unsupported(instance, SINS_ANY_PHASE, "fmi3GetClock", 1,
                                  "SinsErrors has no clocks");
 }
 
@@ -236,7 +236,7 @@ fmi3Status fmi3SetFloat32(
     (void)nValueReferences;
     (void)values;
     (void)nValues;
-    return sins_fmi3_unsupported(instance, "fmi3SetFloat32", nValueReferences,
+    return sins_fmi3_unsupported(instance, MASK_SET, "fmi3SetFloat32", nValueReferences,
                                  "SinsErrors has no Float32 variables");
 }
 
@@ -251,7 +251,7 @@ fmi3Status fmi3SetInt8(
     (void)nValueReferences;
     (void)values;
     (void)nValues;
-    return sins_fmi3_unsupported(instance, "fmi3SetInt8", nValueReferences,
+    return sins_fmi3_unsupported(instance, MASK_SET, "fmi3SetInt8", nValueReferences,
                                  "SinsErrors has no Int8 variables");
 }
 
@@ -266,7 +266,7 @@ fmi3Status fmi3SetUInt8(
     (void)nValueReferences;
     (void)values;
     (void)nValues;
-    return sins_fmi3_unsupported(instance, "fmi3SetUInt8", nValueReferences,
+    return sins_fmi3_unsupported(instance, MASK_SET, "fmi3SetUInt8", nValueReferences,
                                  "SinsErrors has no UInt8 variables");
 }
 
@@ -281,7 +281,7 @@ fmi3Status fmi3SetInt16(
     (void)nValueReferences;
     (void)values;
     (void)nValues;
-    return sins_fmi3_unsupported(instance, "fmi3SetInt16", nValueReferences,
+    return sins_fmi3_unsupported(instance, MASK_SET, "fmi3SetInt16", nValueReferences,
                                  "SinsErrors has no Int16 variables");
 }
 
@@ -296,7 +296,7 @@ fmi3Status fmi3SetUInt16(
     (void)nValueReferences;
     (void)values;
     (void)nValues;
-    return sins_fmi3_unsupported(instance, "fmi3SetUInt16", nValueReferences,
+    return sins_fmi3_unsupported(instance, MASK_SET, "fmi3SetUInt16", nValueReferences,
                                  "SinsErrors has no UInt16 variables");
 }
 
@@ -311,7 +311,7 @@ fmi3Status fmi3SetUInt32(
     (void)nValueReferences;
     (void)values;
     (void)nValues;
-    return sins_fmi3_unsupported(instance, "fmi3SetUInt32", nValueReferences,
+    return sins_fmi3_unsupported(instance, MASK_SET, "fmi3SetUInt32", nValueReferences,
                                  "SinsErrors has no UInt32 variables");
 }
 
@@ -326,7 +326,7 @@ fmi3Status fmi3SetInt64(
     (void)nValueReferences;
     (void)values;
     (void)nValues;
-    return sins_fmi3_unsupported(instance, "fmi3SetInt64", nValueReferences,
+    return sins_fmi3_unsupported(instance, MASK_SET, "fmi3SetInt64", nValueReferences,
                                  "SinsErrors has no Int64 variables");
 }
 
@@ -341,7 +341,7 @@ fmi3Status fmi3SetUInt64(
     (void)nValueReferences;
     (void)values;
     (void)nValues;
-    return sins_fmi3_unsupported(instance, "fmi3SetUInt64", nValueReferences,
+    return sins_fmi3_unsupported(instance, MASK_SET, "fmi3SetUInt64", nValueReferences,
                                  "SinsErrors has no UInt64 variables");
 }
 
@@ -356,7 +356,7 @@ fmi3Status fmi3SetString(
     (void)nValueReferences;
     (void)values;
     (void)nValues;
-    return sins_fmi3_unsupported(instance, "fmi3SetString", nValueReferences,
+    return sins_fmi3_unsupported(instance, MASK_SET, "fmi3SetString", nValueReferences,
                                  "SinsErrors has no String variables");
 }
 
@@ -373,7 +373,7 @@ fmi3Status fmi3SetBinary(
     (void)valueSizes;
     (void)values;
     (void)nValues;
-    return sins_fmi3_unsupported(instance, "fmi3SetBinary", nValueReferences,
+    return sins_fmi3_unsupported(instance, MASK_SET, "fmi3SetBinary", nValueReferences,
                                  "SinsErrors has no Binary variables");
 }
 
@@ -386,7 +386,7 @@ fmi3Status fmi3SetClock(
     (void)valueReferences;
     (void)nValueReferences;
     (void)values;
-    return sins_fmi3_unsupported(instance, "fmi3SetClock", 1,
+    return sins_fmi3_unsupported(instance, SINS_ANY_PHASE, "fmi3SetClock", 1,
                                  "SinsErrors has no clocks");
 }
 
@@ -397,7 +397,7 @@ fmi3Status fmi3GetNumberOfVariableDependencies(
 {
     (void)valueReference;
     (void)nDependencies;
-    return sins_fmi3_unsupported(instance, "fmi3GetNumberOfVariableDependencies", 1,
+    return sins_fmi3_unsupported(instance, SINS_ANY_PHASE, "fmi3GetNumberOfVariableDependencies", 1,
                                  "not provided (providesPerElementDependencies is false)");
 }
 
@@ -416,7 +416,7 @@ fmi3Status fmi3GetVariableDependencies(
     (void)elementIndicesOfIndependents;
     (void)dependencyKinds;
     (void)nDependencies;
-    return sins_fmi3_unsupported(instance, "fmi3GetVariableDependencies", 1,
+    return sins_fmi3_unsupported(instance, SINS_ANY_PHASE, "fmi3GetVariableDependencies", 1,
                                  "not provided (providesPerElementDependencies is false)");
 }
 
@@ -439,7 +439,7 @@ fmi3Status fmi3GetDirectionalDerivative(
     (void)nSeed;
     (void)sensitivity;
     (void)nSensitivity;
-    return sins_fmi3_unsupported(instance, "fmi3GetDirectionalDerivative", 1,
+    return sins_fmi3_unsupported(instance, SINS_ANY_PHASE, "fmi3GetDirectionalDerivative", 1,
                                  "not provided (providesDirectionalDerivatives is false)");
 }
 
@@ -462,19 +462,19 @@ fmi3Status fmi3GetAdjointDerivative(
     (void)nSeed;
     (void)sensitivity;
     (void)nSensitivity;
-    return sins_fmi3_unsupported(instance, "fmi3GetAdjointDerivative", 1,
+    return sins_fmi3_unsupported(instance, SINS_ANY_PHASE, "fmi3GetAdjointDerivative", 1,
                                  "not provided (providesAdjointDerivatives is false)");
 }
 
 fmi3Status fmi3EnterConfigurationMode(fmi3Instance instance)
 {
-    return sins_fmi3_unsupported(instance, "fmi3EnterConfigurationMode", 1,
+    return sins_fmi3_unsupported(instance, SINS_ANY_PHASE, "fmi3EnterConfigurationMode", 1,
                                  "SinsErrors has no structural parameters");
 }
 
 fmi3Status fmi3ExitConfigurationMode(fmi3Instance instance)
 {
-    return sins_fmi3_unsupported(instance, "fmi3ExitConfigurationMode", 1,
+    return sins_fmi3_unsupported(instance, SINS_ANY_PHASE, "fmi3ExitConfigurationMode", 1,
                                  "SinsErrors has no structural parameters");
 }
 
@@ -489,7 +489,7 @@ fmi3Status fmi3GetIntervalDecimal(
     (void)nValueReferences;
     (void)intervals;
     (void)qualifiers;
-    return sins_fmi3_unsupported(instance, "fmi3GetIntervalDecimal", 1,
+    return sins_fmi3_unsupported(instance, SINS_ANY_PHASE, "fmi3GetIntervalDecimal", 1,
                                  "SinsErrors has no clocks");
 }
 
@@ -506,7 +506,7 @@ fmi3Status fmi3GetIntervalFraction(
     (void)counters;
     (void)resolutions;
     (void)qualifiers;
-    return sins_fmi3_unsupported(instance, "fmi3GetIntervalFraction", 1,
+    return sins_fmi3_unsupported(instance, SINS_ANY_PHASE, "fmi3GetIntervalFraction", 1,
                                  "SinsErrors has no clocks");
 }
 
@@ -519,7 +519,7 @@ fmi3Status fmi3GetShiftDecimal(
     (void)valueReferences;
     (void)nValueReferences;
     (void)shifts;
-    return sins_fmi3_unsupported(instance, "fmi3GetShiftDecimal", 1,
+    return sins_fmi3_unsupported(instance, SINS_ANY_PHASE, "fmi3GetShiftDecimal", 1,
                                  "SinsErrors has no clocks");
 }
 
@@ -534,7 +534,7 @@ fmi3Status fmi3GetShiftFraction(
     (void)nValueReferences;
     (void)counters;
     (void)resolutions;
-    return sins_fmi3_unsupported(instance, "fmi3GetShiftFraction", 1,
+    return sins_fmi3_unsupported(instance, SINS_ANY_PHASE, "fmi3GetShiftFraction", 1,
                                  "SinsErrors has no clocks");
 }
 
@@ -547,7 +547,7 @@ fmi3Status fmi3SetIntervalDecimal(
     (void)valueReferences;
     (void)nValueReferences;
     (void)intervals;
-    return sins_fmi3_unsupported(instance, "fmi3SetIntervalDecimal", 1,
+    return sins_fmi3_unsupported(instance, SINS_ANY_PHASE, "fmi3SetIntervalDecimal", 1,
                                  "SinsErrors has no clocks");
 }
 
@@ -562,7 +562,7 @@ fmi3Status fmi3SetIntervalFraction(
     (void)nValueReferences;
     (void)counters;
     (void)resolutions;
-    return sins_fmi3_unsupported(instance, "fmi3SetIntervalFraction", 1,
+    return sins_fmi3_unsupported(instance, SINS_ANY_PHASE, "fmi3SetIntervalFraction", 1,
                                  "SinsErrors has no clocks");
 }
 
@@ -575,7 +575,7 @@ fmi3Status fmi3SetShiftDecimal(
     (void)valueReferences;
     (void)nValueReferences;
     (void)shifts;
-    return sins_fmi3_unsupported(instance, "fmi3SetShiftDecimal", 1,
+    return sins_fmi3_unsupported(instance, SINS_ANY_PHASE, "fmi3SetShiftDecimal", 1,
                                  "SinsErrors has no clocks");
 }
 
@@ -590,13 +590,13 @@ fmi3Status fmi3SetShiftFraction(
     (void)nValueReferences;
     (void)counters;
     (void)resolutions;
-    return sins_fmi3_unsupported(instance, "fmi3SetShiftFraction", 1,
+    return sins_fmi3_unsupported(instance, SINS_ANY_PHASE, "fmi3SetShiftFraction", 1,
                                  "SinsErrors has no clocks");
 }
 
 fmi3Status fmi3EvaluateDiscreteStates(fmi3Instance instance)
 {
-    return sins_fmi3_unsupported(instance, "fmi3EvaluateDiscreteStates", 1,
+    return sins_fmi3_unsupported(instance, SINS_ANY_PHASE, "fmi3EvaluateDiscreteStates", 1,
                                  "a Model Exchange function; SinsErrors is co-simulation only");
 }
 
@@ -615,13 +615,13 @@ fmi3Status fmi3UpdateDiscreteStates(
     (void)valuesOfContinuousStatesChanged;
     (void)nextEventTimeDefined;
     (void)nextEventTime;
-    return sins_fmi3_unsupported(instance, "fmi3UpdateDiscreteStates", 1,
+    return sins_fmi3_unsupported(instance, SINS_ANY_PHASE, "fmi3UpdateDiscreteStates", 1,
                                  "a Model Exchange function; SinsErrors is co-simulation only");
 }
 
 fmi3Status fmi3EnterContinuousTimeMode(fmi3Instance instance)
 {
-    return sins_fmi3_unsupported(instance, "fmi3EnterContinuousTimeMode", 1,
+    return sins_fmi3_unsupported(instance, SINS_ANY_PHASE, "fmi3EnterContinuousTimeMode", 1,
                                  "a Model Exchange function; SinsErrors is co-simulation only");
 }
 
@@ -634,14 +634,14 @@ fmi3Status fmi3CompletedIntegratorStep(
     (void)noSetFMUStatePriorToCurrentPoint;
     (void)enterEventMode;
     (void)terminateSimulation;
-    return sins_fmi3_unsupported(instance, "fmi3CompletedIntegratorStep", 1,
+    return sins_fmi3_unsupported(instance, SINS_ANY_PHASE, "fmi3CompletedIntegratorStep", 1,
                                  "a Model Exchange function; SinsErrors is co-simulation only");
 }
 
 fmi3Status fmi3SetTime(fmi3Instance instance, fmi3Float64 time)
 {
     (void)time;
-    return sins_fmi3_unsupported(instance, "fmi3SetTime", 1,
+    return sins_fmi3_unsupported(instance, SINS_ANY_PHASE, "fmi3SetTime", 1,
                                  "a Model Exchange function; SinsErrors is co-simulation only");
 }
 
@@ -652,7 +652,7 @@ fmi3Status fmi3SetContinuousStates(
 {
     (void)continuousStates;
     (void)nContinuousStates;
-    return sins_fmi3_unsupported(instance, "fmi3SetContinuousStates", 1,
+    return sins_fmi3_unsupported(instance, SINS_ANY_PHASE, "fmi3SetContinuousStates", 1,
                                  "a Model Exchange function; SinsErrors is co-simulation only");
 }
 
@@ -663,7 +663,7 @@ fmi3Status fmi3GetContinuousStateDerivatives(
 {
     (void)derivatives;
     (void)nContinuousStates;
-    return sins_fmi3_unsupported(instance, "fmi3GetContinuousStateDerivatives", 1,
+    return sins_fmi3_unsupported(instance, SINS_ANY_PHASE, "fmi3GetContinuousStateDerivatives", 1,
                                  "a Model Exchange function; SinsErrors is co-simulation only");
 }
 
@@ -674,7 +674,7 @@ fmi3Status fmi3GetEventIndicators(
 {
     (void)eventIndicators;
     (void)nEventIndicators;
-    return sins_fmi3_unsupported(instance, "fmi3GetEventIndicators", 1,
+    return sins_fmi3_unsupported(instance, SINS_ANY_PHASE, "fmi3GetEventIndicators", 1,
                                  "a Model Exchange function; SinsErrors is co-simulation only");
 }
 
@@ -685,7 +685,7 @@ fmi3Status fmi3GetContinuousStates(
 {
     (void)continuousStates;
     (void)nContinuousStates;
-    return sins_fmi3_unsupported(instance, "fmi3GetContinuousStates", 1,
+    return sins_fmi3_unsupported(instance, SINS_ANY_PHASE, "fmi3GetContinuousStates", 1,
                                  "a Model Exchange function; SinsErrors is co-simulation only");
 }
 
@@ -696,21 +696,21 @@ fmi3Status fmi3GetNominalsOfContinuousStates(
 {
     (void)nominals;
     (void)nContinuousStates;
-    return sins_fmi3_unsupported(instance, "fmi3GetNominalsOfContinuousStates", 1,
+    return sins_fmi3_unsupported(instance, SINS_ANY_PHASE, "fmi3GetNominalsOfContinuousStates", 1,
                                  "a Model Exchange function; SinsErrors is co-simulation only");
 }
 
 fmi3Status fmi3GetNumberOfEventIndicators(fmi3Instance instance, size_t* nEventIndicators)
 {
     (void)nEventIndicators;
-    return sins_fmi3_unsupported(instance, "fmi3GetNumberOfEventIndicators", 1,
+    return sins_fmi3_unsupported(instance, SINS_ANY_PHASE, "fmi3GetNumberOfEventIndicators", 1,
                                  "a Model Exchange function; SinsErrors is co-simulation only");
 }
 
 fmi3Status fmi3GetNumberOfContinuousStates(fmi3Instance instance, size_t* nContinuousStates)
 {
     (void)nContinuousStates;
-    return sins_fmi3_unsupported(instance, "fmi3GetNumberOfContinuousStates", 1,
+    return sins_fmi3_unsupported(instance, SINS_ANY_PHASE, "fmi3GetNumberOfContinuousStates", 1,
                                  "a Model Exchange function; SinsErrors is co-simulation only");
 }
 
@@ -727,7 +727,7 @@ fmi3Status fmi3GetOutputDerivatives(
     (void)orders;
     (void)values;
     (void)nValues;
-    return sins_fmi3_unsupported(instance, "fmi3GetOutputDerivatives", nValueReferences,
+    return sins_fmi3_unsupported(instance, SINS_ANY_PHASE, "fmi3GetOutputDerivatives", nValueReferences,
                                  "not provided (maxOutputDerivativeOrder is 0)");
 }
 
@@ -738,6 +738,6 @@ fmi3Status fmi3ActivateModelPartition(
 {
     (void)clockReference;
     (void)activationTime;
-    return sins_fmi3_unsupported(instance, "fmi3ActivateModelPartition", 1,
+    return sins_fmi3_unsupported(instance, SINS_ANY_PHASE, "fmi3ActivateModelPartition", 1,
                                  "SinsErrors has no clocks");
 }

@@ -6,6 +6,10 @@
 #include <stdlib.h>
 #include <string.h>
 
+static const char *const PHASE_NAMES[] = {"", "the instantiated state", "initialization mode",
+                                          "step mode", "the terminated state",
+                                          "the error state"};
+
 void sins_instance_init(SinsInstance *inst)
 {
     sins_params_default(&inst->model.params);
@@ -15,6 +19,41 @@ void sins_instance_init(SinsInstance *inst)
     inst->init_error[0] = '\0';
     inst->message[0] = '\0';
     memset(inst->outputs, 0, sizeof inst->outputs);
+    inst->outputs_stale = 1;
+}
+
+int sins_instance_allowed(SinsInstance *inst, unsigned mask, const char *function)
+{
+    const unsigned phase = inst->model.phase;
+    char allowed[200] = "";
+    size_t used = 0;
+    unsigned p;
+    if (mask & SINS_IN(phase)) {
+        return SINS_OK;
+    }
+    for (p = SINS_PHASE_INSTANTIATED; p <= SINS_PHASE_ERROR; ++p) {
+        if ((mask & SINS_IN(p)) && used < sizeof allowed) {
+            used += (size_t)snprintf(allowed + used, sizeof allowed - used, "%s%s",
+                                     used ? ", " : "", PHASE_NAMES[p]);
+        }
+    }
+    if (phase == SINS_PHASE_ERROR) {
+        snprintf(inst->message, sizeof inst->message,
+                 "%s is not allowed in the error state: exitInitializationMode failed (%s); "
+                 "reset or free the instance",
+                 function, inst->init_error);
+    } else if (mask == 0) {
+        snprintf(inst->message, sizeof inst->message,
+                 "%s is not allowed: SinsErrors has no Event Mode (exitInitializationMode "
+                 "enters step mode)",
+                 function);
+    } else {
+        snprintf(inst->message, sizeof inst->message,
+                 "%s is not allowed in %s, only in %s (illegal call sequence; to start a new "
+                 "run, reset the instance)",
+                 function, PHASE_NAMES[phase], allowed);
+    }
+    return SINS_ERROR;
 }
 
 void sins_instance_enter_initialization(SinsInstance *inst)
@@ -23,6 +62,11 @@ void sins_instance_enter_initialization(SinsInstance *inst)
 }
 
 void sins_instance_terminate(SinsInstance *inst) { inst->model.phase = SINS_PHASE_TERMINATED; }
+
+double sins_instance_time(const SinsInstance *inst)
+{
+    return inst->model.has_run ? inst->model.run.time : 0.0;
+}
 
 /* Index of the first non-finite input, or -1. */
 static int bad_input(const SinsInstance *inst)
@@ -55,15 +99,6 @@ static void external_inputs(const SinsInstance *inst, double ext[SINS_N_INPUTS])
     }
 }
 
-static void refresh_outputs(SinsInstance *inst)
-{
-    if (inst->model.has_run) {
-        sins_stepper_outputs(&inst->model.run, inst->outputs);
-    } else {
-        memset(inst->outputs, 0, sizeof inst->outputs);
-    }
-}
-
 /* Why the current parameters and inputs allow no run (into why), or 0 if they do. */
 static int rejection(const SinsInstance *inst, char *why, size_t size)
 {
@@ -82,25 +117,56 @@ static int rejection(const SinsInstance *inst, char *why, size_t size)
     return 0;
 }
 
-int sins_instance_exit_initialization(SinsInstance *inst)
+/* Start the run of the current (valid) parameters and inputs at t = 0 in inst->model.run;
+ * the outputs are those of t = 0. */
+static void start_run(SinsInstance *inst)
 {
-    inst->model.phase = SINS_PHASE_STEP;
-    inst->model.has_run = 0;
-    inst->init_error[0] = '\0';
-    if (rejection(inst, inst->init_error, sizeof inst->init_error) == 0) {
-        double ext[SINS_N_INPUTS];
-        sins_stepper_init(&inst->model.run, &inst->model.params);
-        external_inputs(inst, ext);
-        sins_stepper_set_external(&inst->model.run, ext);
-        inst->model.has_run = 1;
-    }
-    refresh_outputs(inst);
-    if (inst->init_error[0] == '\0') {
+    double ext[SINS_N_INPUTS];
+    sins_stepper_init(&inst->model.run, &inst->model.params);
+    external_inputs(inst, ext);
+    sins_stepper_set_external(&inst->model.run, ext);
+    sins_stepper_outputs(&inst->model.run, inst->outputs);
+    sins_covariance_origin(&inst->model.run.covariance, inst->origin);
+    inst->outputs_stale = 0;
+}
+
+/* Before the run, the outputs of t = 0 for the values set so far (computed when read,
+ * as the Reference FMUs compute their dirty values): SINS_ERROR (message) if they allow no
+ * run. */
+static int current_outputs(SinsInstance *inst, unsigned vr)
+{
+    char why[512];
+    if (inst->model.has_run || !inst->outputs_stale) {
         return SINS_OK;
     }
-    snprintf(inst->message, sizeof inst->message, "exitInitializationMode: %s; doStep will fail",
-             inst->init_error);
-    return SINS_LOGGED;
+    if (rejection(inst, why, sizeof why) != 0) {
+        snprintf(inst->message, sizeof inst->message,
+                 "%s cannot be computed in %s: %s", sins_variable_name(vr),
+                 inst->model.phase == SINS_PHASE_INITIALIZATION ? "initialization mode"
+                                                                : "this state",
+                 why);
+        return SINS_ERROR;
+    }
+    start_run(inst); /* a preview: has_run stays 0 until exitInitializationMode */
+    return SINS_OK;
+}
+
+int sins_instance_exit_initialization(SinsInstance *inst)
+{
+    inst->model.has_run = 0;
+    inst->init_error[0] = '\0';
+    if (rejection(inst, inst->init_error, sizeof inst->init_error) != 0) {
+        inst->model.phase = SINS_PHASE_ERROR;
+        memset(inst->outputs, 0, sizeof inst->outputs);
+        inst->outputs_stale = 1;
+        snprintf(inst->message, sizeof inst->message, "exitInitializationMode: %s",
+                 inst->init_error);
+        return SINS_ERROR;
+    }
+    start_run(inst);
+    inst->model.has_run = 1;
+    inst->model.phase = SINS_PHASE_STEP;
+    return SINS_OK;
 }
 
 static int fail(SinsInstance *inst, const char *text)
@@ -121,6 +187,7 @@ static int parameter_settable(SinsInstance *inst, unsigned vr)
 {
     if (inst->model.phase == SINS_PHASE_INSTANTIATED ||
         inst->model.phase == SINS_PHASE_INITIALIZATION) {
+        inst->outputs_stale = 1;
         return SINS_OK;
     }
     snprintf(inst->message, sizeof inst->message,
@@ -137,6 +204,9 @@ int sins_instance_get_real(SinsInstance *inst, unsigned vr, double *value)
     } else if (vr >= SINS_VR_FIRST_INPUT && vr < SINS_VR_FIRST_OUTPUT) {
         *value = inst->model.inputs[vr - SINS_VR_FIRST_INPUT];
     } else if (vr >= SINS_VR_FIRST_OUTPUT && vr < SINS_N_VARIABLES) {
+        if (current_outputs(inst, vr) != SINS_OK) {
+            return SINS_ERROR;
+        }
         *value = inst->outputs[vr - SINS_VR_FIRST_OUTPUT];
     } else {
         return no_variable(inst, "Real", vr);
@@ -154,6 +224,7 @@ int sins_instance_set_real(SinsInstance *inst, unsigned vr, double value)
         *param = value; /* validated when initialisation ends */
     } else if (vr >= SINS_VR_FIRST_INPUT && vr < SINS_VR_FIRST_OUTPUT) {
         inst->model.inputs[vr - SINS_VR_FIRST_INPUT] = value; /* checked at doStep */
+        inst->outputs_stale = 1;
     } else if (vr >= SINS_VR_FIRST_OUTPUT && vr < SINS_N_VARIABLES) {
         snprintf(inst->message, sizeof inst->message, "%s is an output: it cannot be set",
                  sins_variable_name(vr));
@@ -228,15 +299,80 @@ static int step_failed(SinsInstance *inst, double t, const char *why)
     return SINS_ERROR;
 }
 
+/* The run's restorable fields before a step (sins_state.h): with inst->origin they undo
+ * it. */
+typedef struct {
+    int current;
+    double time;
+    uint64_t steps;
+    uint64_t position;
+    double external[SINS_N_INPUTS];
+    int offset;
+    double last_step;
+    double block_step;
+} StepUndo;
+
+static void remember(const SinsStepper *run, StepUndo *undo)
+{
+    undo->current = run->current;
+    undo->time = run->time;
+    undo->steps = run->steps;
+    undo->position = run->normals.position;
+    memcpy(undo->external, run->external, sizeof undo->external);
+    undo->offset = run->covariance.offset;
+    undo->last_step = run->covariance.last_step;
+    undo->block_step = sins_covariance_block_step(&run->covariance);
+}
+
+/* Back to the run before the step: z is still in the other work vector, the covariance is
+ * its origin with the block fields (as a restored state), the stream is sought back.
+ * Returns 0, or -1 if the block's discretisation is out of memory. */
+static int undo_step(SinsInstance *inst, const StepUndo *undo)
+{
+    SinsStepper *run = &inst->model.run;
+    const SinsDiscretisation *block = NULL;
+    if (undo->offset > 0 &&
+        (block = sins_stepper_discretisation(run, undo->block_step)) == NULL) {
+        return -1;
+    }
+    run->current = undo->current;
+    run->time = undo->time;
+    run->steps = undo->steps;
+    sins_normals_seek(&run->normals, undo->position);
+    sins_stepper_set_external(run, undo->external);
+    sins_covariance_restore(&run->covariance, inst->origin, undo->offset, undo->last_step,
+                            block);
+    return 0;
+}
+
+/* The name of the first non-finite output or model state (out, the run's z), or NULL. */
+static const char *not_finite(const SinsStepper *run, const double out[SINS_N_OUTPUTS])
+{
+    const double *z = sins_stepper_states(run);
+    int k;
+    for (k = 0; k < SINS_N_OUTPUTS; ++k) {
+        if (!isfinite(out[k])) {
+            return sins_variable_name(SINS_VR_FIRST_OUTPUT + (unsigned)k);
+        }
+    }
+    for (k = 0; k < run->sys.n; ++k) {
+        if (!isfinite(z[k])) {
+            return "a model state";
+        }
+    }
+    return NULL;
+}
+
 int sins_instance_do_step(SinsInstance *inst, double t, double h)
 {
     char why[400], text[40];
-    double ext[SINS_N_INPUTS];
+    double ext[SINS_N_INPUTS], out[SINS_N_OUTPUTS];
+    SinsStepper *run = &inst->model.run;
+    StepUndo undo;
+    const char *bad;
     int k;
-    if (inst->model.phase != SINS_PHASE_STEP || !inst->model.has_run) {
-        return step_failed(inst, t,
-                           inst->init_error[0] != '\0' ? inst->init_error
-                                                        : "doStep called before initialisation");
+    if (!inst->model.has_run) { /* the faces allow doStep in step mode only */
+        return step_failed(inst, t, "no run (exitInitializationMode has not succeeded)");
     }
     k = bad_input(inst);
     if (k >= 0) {
@@ -249,12 +385,34 @@ int sins_instance_do_step(SinsInstance *inst, double t, double h)
                  text);
         return step_failed(inst, t, why);
     }
+    remember(run, &undo);
     external_inputs(inst, ext);
-    sins_stepper_set_external(&inst->model.run, ext);
-    if (sins_stepper_step(&inst->model.run, h) != 0) {
+    sins_stepper_set_external(run, ext);
+    if (sins_stepper_step(run, h) != 0) {
+        sins_stepper_set_external(run, undo.external);
         return step_failed(inst, t, "the discretisation failed (out of memory)");
     }
-    sins_stepper_outputs(&inst->model.run, inst->outputs);
+    sins_stepper_outputs(run, out);
+    bad = not_finite(run, out);
+    if (bad != NULL && undo_step(inst, &undo) != 0) {
+        inst->model.has_run = 0;
+        inst->model.phase = SINS_PHASE_ERROR;
+        snprintf(inst->init_error, sizeof inst->init_error,
+                 "out of memory undoing a step whose %s was not finite", bad);
+        return step_failed(inst, t, inst->init_error);
+    }
+    if (bad != NULL) {
+        snprintf(why, sizeof why,
+                 "%s would not be finite after it (the errors outgrow double precision); "
+                 "the state is kept as before the step",
+                 bad);
+        return step_failed(inst, t, why);
+    }
+    memcpy(inst->outputs, out, sizeof out);
+    /* the origin changes unless the step continued the running block */
+    if (!(undo.offset > 0 && run->covariance.offset == undo.offset + 1)) {
+        sins_covariance_origin(&run->covariance, inst->origin);
+    }
     return SINS_OK;
 }
 
@@ -276,12 +434,14 @@ int sins_instance_restore(SinsInstance *inst, const unsigned char *bytes, size_t
         snprintf(inst->message, sizeof inst->message, "setFMUstate: rejected state: %s", why);
         return SINS_ERROR;
     }
-    /* a state without a run after initialisation: the reason is derived again */
     inst->init_error[0] = '\0';
-    if (inst->model.phase >= SINS_PHASE_STEP && !inst->model.has_run &&
-        rejection(inst, inst->init_error, sizeof inst->init_error) == 0) {
-        snprintf(inst->init_error, sizeof inst->init_error, "no run in the restored state");
+    if (inst->model.has_run) {
+        sins_stepper_outputs(&inst->model.run, inst->outputs);
+        sins_covariance_origin(&inst->model.run.covariance, inst->origin);
+        inst->outputs_stale = 0;
+    } else {
+        memset(inst->outputs, 0, sizeof inst->outputs);
+        inst->outputs_stale = 1;
     }
-    refresh_outputs(inst);
     return SINS_OK;
 }

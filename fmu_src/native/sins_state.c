@@ -62,7 +62,24 @@ static double get_f64(const unsigned char *p)
 
 static size_t size_for(uint32_t n)
 {
-    return SINS_STATE_HEADER + 8u * ((size_t)n + (size_t)n * n);
+    return SINS_STATE_HEADER + 8u * ((size_t)n + (size_t)n * n) + SINS_STATE_TRAILER;
+}
+
+uint32_t sins_crc32(const unsigned char *bytes, size_t size)
+{
+    /* a nibble at a time: a 16-entry constant table, nothing to initialise */
+    static const uint32_t TABLE[16] = {
+        0x00000000u, 0x1db71064u, 0x3b6e20c8u, 0x26d930acu, 0x76dc4190u, 0x6b6b51f4u,
+        0x4db26158u, 0x5005713cu, 0xedb88320u, 0xf00f9344u, 0xd6d6a3e8u, 0xcb61b38cu,
+        0x9b64c2b0u, 0x86d3d2d4u, 0xa00ae278u, 0xbdbdf21cu};
+    uint32_t crc = 0xffffffffu;
+    size_t i;
+    for (i = 0; i < size; ++i) {
+        crc ^= bytes[i];
+        crc = (crc >> 4) ^ TABLE[crc & 15u];
+        crc = (crc >> 4) ^ TABLE[crc & 15u];
+    }
+    return crc ^ 0xffffffffu;
 }
 
 size_t sins_state_size(const SinsModel *m)
@@ -73,11 +90,12 @@ size_t sins_state_size(const SinsModel *m)
 void sins_state_write(const SinsModel *m, unsigned char *buf)
 {
     const uint32_t n = m->has_run ? (uint32_t)m->run.sys.n : 0u;
+    const size_t size = size_for(n);
     SinsParams params = m->params;
     unsigned vr, i;
     memcpy(buf, MAGIC, sizeof MAGIC);
     put_u32(buf + 16, SINS_STATE_VERSION);
-    put_u32(buf + 20, (uint32_t)size_for(n));
+    put_u32(buf + 20, (uint32_t)size);
     put_u32(buf + 24, m->phase);
     put_u32(buf + 28, n);
     put_u32(buf + 32, (uint32_t)params.mode);
@@ -90,28 +108,28 @@ void sins_state_write(const SinsModel *m, unsigned char *buf)
     for (i = 0; i < SINS_N_INPUT_VARS; ++i) {
         put_f64(buf + 280 + 8 * i, m->inputs[i]);
     }
-    put_f64(buf + 376, m->has_run ? m->run.time : 0.0);
-    put_u64(buf + 384, m->has_run ? m->run.steps : 0u);
-    put_u64(buf + 392, m->has_run ? m->run.normals.position : 0u);
-    for (i = 0; i < SINS_N_INPUTS; ++i) {
-        put_f64(buf + 400 + 8 * i, m->has_run ? m->run.external[i] : 0.0);
-    }
-    for (i = 0; i < n; ++i) {
-        put_f64(buf + SINS_STATE_HEADER + 8 * i, sins_stepper_states(&m->run)[i]);
-    }
+    memset(buf + 376, 0, SINS_STATE_HEADER - 376);
     if (m->has_run) {
         const SinsCovariance *c = &m->run.covariance;
         double origin[SINS_MAX_STATES * SINS_MAX_STATES];
+        put_f64(buf + 376, m->run.time);
+        put_u64(buf + 384, m->run.steps);
+        put_u64(buf + 392, m->run.normals.position);
+        for (i = 0; i < SINS_N_INPUTS; ++i) {
+            put_f64(buf + 400 + 8 * i, m->run.external[i]);
+        }
         put_f64(buf + 448, sins_covariance_block_step(c));
         put_f64(buf + 456, c->last_step);
         put_u64(buf + 464, (uint64_t)c->offset);
+        for (i = 0; i < n; ++i) {
+            put_f64(buf + SINS_STATE_HEADER + 8 * i, sins_stepper_states(&m->run)[i]);
+        }
         sins_covariance_origin(c, origin);
         for (i = 0; i < n * n; ++i) {
             put_f64(buf + SINS_STATE_HEADER + 8 * (n + i), origin[i]);
         }
-    } else {
-        memset(buf + 448, 0, 24);
     }
+    put_u32(buf + size - SINS_STATE_TRAILER, sins_crc32(buf, size - SINS_STATE_TRAILER));
 }
 
 static int fail(char *msg, size_t size, const char *reason)
@@ -120,39 +138,149 @@ static int fail(char *msg, size_t size, const char *reason)
     return -1;
 }
 
+/* Relative rounding allowed in the symmetry and Cauchy-Schwarz checks of P0: a product
+ * Phi P Phi^T formed in floating point is symmetric only to rounding. */
+#define COVARIANCE_ROUNDING 1e-9
+
+int sins_state_check_covariance(const double *p, int n, char *msg, size_t msg_size)
+{
+    int i, j;
+    for (i = 0; i < n; ++i) {
+        const double d = p[i * n + i];
+        if (!(isfinite(d) && d >= 0.0)) {
+            snprintf(msg, msg_size, "malformed state: covariance diagonal entry %d is not "
+                                    "finite and >= 0", i);
+            return -1;
+        }
+    }
+    for (i = 0; i < n; ++i) {
+        for (j = i + 1; j < n; ++j) {
+            const double a = p[i * n + j], b = p[j * n + i];
+            const double bound = sqrt(p[i * n + i]) * sqrt(p[j * n + j]);
+            if (!(isfinite(a) && isfinite(b))) {
+                snprintf(msg, msg_size, "malformed state: covariance entry (%d, %d) is not "
+                                        "finite", i, j);
+                return -1;
+            }
+            if (!(fabs(a - b) <= COVARIANCE_ROUNDING * bound) ||
+                !(fabs(a) <= (1.0 + COVARIANCE_ROUNDING) * bound)) {
+                snprintf(msg, msg_size, "malformed state: covariance entry (%d, %d) is not "
+                                        "symmetric or exceeds sqrt(P_ii P_jj)", i, j);
+                return -1;
+            }
+        }
+    }
+    return 0;
+}
+
+static void read_params(const unsigned char *buf, SinsParams *p)
+{
+    unsigned vr;
+    sins_params_default(p); /* fields no variable sets */
+    p->mode = (int)get_u32(buf + 32);
+    p->vertical_channel = (int)get_u32(buf + 36);
+    p->seed = (int)get_u32(buf + 40);
+    p->noise_enabled = (int)get_u32(buf + 44);
+    for (vr = 1; vr <= SINS_N_REAL_PARAMS; ++vr) {
+        *sins_real_parameter(p, vr) = get_f64(buf + 48 + 8 * (vr - 1));
+    }
+}
+
+/* 0 if the count doubles from at are finite; else -1 with "<what> not finite" in msg. */
+static int finite_doubles(const unsigned char *at, size_t count, const char *what, char *msg,
+                          size_t msg_size)
+{
+    size_t i;
+    for (i = 0; i < count; ++i) {
+        if (!isfinite(get_f64(at + 8 * i))) {
+            snprintf(msg, msg_size, "malformed state: %s not finite", what);
+            return -1;
+        }
+    }
+    return 0;
+}
+
+/* The fields of a run (n > 0): values it can hold (sins_state.h). */
+static int check_run(const unsigned char *buf, uint32_t n, char *msg, size_t msg_size)
+{
+    const double time = get_f64(buf + 376), block_step = get_f64(buf + 448);
+    const double last_step = get_f64(buf + 456);
+    const uint64_t steps = get_u64(buf + 384), offset = get_u64(buf + 464);
+    double origin[SINS_MAX_STATES * SINS_MAX_STATES];
+    SinsParams params;
+    char why[300];
+    size_t i;
+    read_params(buf, &params);
+    if (sins_params_validate(&params, why, sizeof why) != 0) {
+        snprintf(msg, msg_size, "malformed state: invalid parameters (%s)", why);
+        return -1;
+    }
+    if (!(isfinite(time) && time >= 0.0) || (steps == 0) != (time == 0.0)) {
+        return fail(msg, msg_size, "malformed state: time is not finite and >= 0, or does "
+                                   "not match the steps taken");
+    }
+    if (!(isfinite(block_step) && block_step >= 0.0 && isfinite(last_step) &&
+          last_step >= 0.0) ||
+        (steps == 0) != (last_step == 0.0) || offset > SINS_BLOCK ||
+        (offset > 0) != (block_step > 0.0)) {
+        return fail(msg, msg_size, "malformed state: covariance block fields");
+    }
+    if (finite_doubles(buf + 400, SINS_N_INPUTS, "an external sensor error is", msg,
+                       msg_size) != 0 ||
+        finite_doubles(buf + SINS_STATE_HEADER, n, "a model state is", msg, msg_size) != 0) {
+        return -1;
+    }
+    for (i = 0; i < (size_t)n * n; ++i) {
+        origin[i] = get_f64(buf + SINS_STATE_HEADER + 8 * (n + i));
+    }
+    return sins_state_check_covariance(origin, (int)n, msg, msg_size);
+}
+
 int sins_state_check(const unsigned char *buf, size_t size, char *msg, size_t msg_size)
 {
-    uint32_t n;
+    uint32_t n, phase, version;
     size_t i;
-    if (buf == NULL || size < SINS_STATE_HEADER || memcmp(buf, MAGIC, sizeof MAGIC) != 0) {
+    if (buf == NULL || size < 20 || memcmp(buf, MAGIC, sizeof MAGIC) != 0) {
         return fail(msg, msg_size, "not a SinsErrors native FMU state (magic missing)");
     }
-    if (get_u32(buf + 16) != SINS_STATE_VERSION) {
-        snprintf(msg, msg_size, "unsupported state version %u (expected %u)",
-                 (unsigned)get_u32(buf + 16), SINS_STATE_VERSION);
+    version = get_u32(buf + 16);
+    if (version != SINS_STATE_VERSION) {
+        snprintf(msg, msg_size,
+                 version < SINS_STATE_VERSION
+                     ? "state layout version %u is no longer read (this FMU reads version %u, "
+                       "which carries a checksum): save the state again with this FMU"
+                     : "state layout version %u is newer than this FMU's (version %u)",
+                 (unsigned)version, SINS_STATE_VERSION);
         return -1;
+    }
+    if (size < SINS_STATE_HEADER + SINS_STATE_TRAILER) {
+        return fail(msg, msg_size, "malformed state: size does not match its header");
     }
     n = get_u32(buf + 28);
     if (n > SINS_MAX_STATES || get_u32(buf + 20) != size_for(n) || size != size_for(n)) {
         return fail(msg, msg_size, "malformed state: size does not match its header");
     }
-    if (get_u32(buf + 24) < 1 || get_u32(buf + 24) > 4) {
+    if (get_u32(buf + size - SINS_STATE_TRAILER) !=
+        sins_crc32(buf, size - SINS_STATE_TRAILER)) {
+        return fail(msg, msg_size, "corrupted state: its CRC-32 does not match its bytes");
+    }
+    phase = get_u32(buf + 24);
+    if (phase < 1 || phase > 4) {
         return fail(msg, msg_size, "malformed state: unknown life-cycle phase");
     }
-    for (i = 48; i < size; i += 8) {
-        if (i != 464 && !isfinite(get_f64(buf + i))) { /* 464: an integer */
-            return fail(msg, msg_size, "malformed state: non-finite value");
-        }
+    if ((n > 0) != (phase >= 3)) {
+        return fail(msg, msg_size, "malformed state: a run exactly in step mode and after "
+                                   "termination");
     }
-    {
-        const double block_step = get_f64(buf + 448), last_step = get_f64(buf + 456);
-        const uint64_t offset = get_u64(buf + 464);
-        if (block_step < 0.0 || last_step < 0.0 || offset > SINS_BLOCK ||
-            (offset > 0) != (block_step > 0.0)) {
-            return fail(msg, msg_size, "malformed state: covariance block fields");
+    if (n == 0) {
+        for (i = 376; i < SINS_STATE_HEADER; ++i) {
+            if (buf[i] != 0) {
+                return fail(msg, msg_size, "malformed state: run fields set without a run");
+            }
         }
+        return 0;
     }
-    return 0;
+    return check_run(buf, n, msg, msg_size);
 }
 
 int sins_state_read(SinsModel *m, const unsigned char *buf, size_t size, char *msg,
@@ -160,8 +288,7 @@ int sins_state_read(SinsModel *m, const unsigned char *buf, size_t size, char *m
 {
     SinsModel *next;
     uint32_t n;
-    unsigned vr, i;
-    char why[256];
+    unsigned i;
     if (sins_state_check(buf, size, msg, msg_size) != 0) {
         return -1;
     }
@@ -172,25 +299,13 @@ int sins_state_read(SinsModel *m, const unsigned char *buf, size_t size, char *m
         return -2;
     }
     next->phase = get_u32(buf + 24);
-    next->params = m->params;
-    next->params.mode = (int)get_u32(buf + 32);
-    next->params.vertical_channel = (int)get_u32(buf + 36);
-    next->params.seed = (int)get_u32(buf + 40);
-    next->params.noise_enabled = (int)get_u32(buf + 44);
-    for (vr = 1; vr <= SINS_N_REAL_PARAMS; ++vr) {
-        *sins_real_parameter(&next->params, vr) = get_f64(buf + 48 + 8 * (vr - 1));
-    }
+    read_params(buf, &next->params);
     for (i = 0; i < SINS_N_INPUT_VARS; ++i) {
         next->inputs[i] = get_f64(buf + 280 + 8 * i);
     }
     next->has_run = n > 0;
     if (next->has_run) {
-        double ext[SINS_N_INPUTS];
-        if (sins_params_validate(&next->params, why, sizeof why) != 0) {
-            sins_release(next);
-            snprintf(msg, msg_size, "malformed state: invalid parameters (%s)", why);
-            return -1;
-        }
+        double ext[SINS_N_INPUTS], out[SINS_N_OUTPUTS];
         if (m->has_run && memcmp(&m->run.params, &next->params, sizeof next->params) == 0) {
             next->run = m->run; /* same model: keep its discretisation cache */
         } else {
@@ -230,6 +345,15 @@ int sins_state_read(SinsModel *m, const unsigned char *buf, size_t size, char *m
             ext[i] = get_f64(buf + 400 + 8 * i);
         }
         sins_stepper_set_external(&next->run, ext);
+        sins_stepper_outputs(&next->run, out);
+        for (i = 0; i < SINS_N_OUTPUTS; ++i) {
+            if (!isfinite(out[i])) {
+                snprintf(msg, msg_size, "malformed state: output %s would not be finite",
+                         sins_variable_name(SINS_VR_FIRST_OUTPUT + i));
+                sins_release(next);
+                return -1;
+            }
+        }
     }
     if (next->has_run) {
         memcpy(m, next, sizeof *m);

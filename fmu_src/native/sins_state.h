@@ -1,15 +1,16 @@
 /* The complete state of one FMU instance and its serialized form (FMI get/set/serialize
  * FMU state).
  *
- * Serialized layout, version 3 (version 2 had blocks of 64 steps); all integers unsigned
- * little-endian, all doubles IEEE 754 binary64 little-endian:
+ * Serialized layout, version 4 (version 3 had no checksum, version 2 blocks of 64 steps;
+ * both are refused with a message); all integers unsigned little-endian, all doubles
+ * IEEE 754 binary64 little-endian:
  *   offset  size  field
  *   0       16    magic "SinsErrorsNative" (no terminator)
- *   16      4     version = 3
- *   20      4     total size in bytes = 472 + 8 (n + n^2)
- *   24      4     phase: the life-cycle code of sins_instance.h, 1 .. 4
- *   28      4     n: number of model states, 0 when there is no run (not initialised or
- *                 parameters rejected)
+ *   16      4     version = 4
+ *   20      4     total size in bytes = 476 + 8 (n + n^2)
+ *   24      4     phase: the life-cycle code of sins_instance.h, 1 .. 4 (a state is never
+ *                 taken in the error phase)
+ *   28      4     n: number of model states; 0 exactly when there is no run (phases 1, 2)
  *   32      16    Integer/Boolean parameters as int32: mode, vertical_channel, seed,
  *                 noise_enabled
  *   48      232   the 29 Real parameters, value references 1 .. 29 in order
@@ -25,9 +26,20 @@
  *   472     8n    z, the model states (sins_model.h order)
  *   472+8n  8n^2  origin P0 of the running block (P itself when none runs), row-major;
  *                 with the three fields above it fixes every later P (sins_covariance.h)
- * A blob is rejected (nothing changes) when its magic, version, size or phase is wrong, a
- * value is not finite, the block fields are inconsistent, its parameters are invalid while
- * it holds a run, or n does not match the model its parameters define. Restoring executes
+ *   size-4  4     CRC-32 (IEEE 802.3, zlib's and Python's binascii.crc32) of bytes
+ *                 0 .. size-5
+ * Fields 376 .. 471 are zero when there is no run.
+ *
+ * A blob is refused with a message, and nothing changes, unless: the magic, version, size
+ * and checksum are right; the phase is 1 .. 4 and holds a run exactly when it is 3 or 4;
+ * and, for a run, every value is one the run can hold: parameters that validate (they
+ * define n, which must match), time finite and >= 0 and 0 exactly when no step was taken,
+ * external errors and z finite, step sizes finite and >= 0 (the last one 0 exactly when no
+ * step was taken), the block offset 0 .. SINS_BLOCK and non-zero exactly when a block runs,
+ * P0 finite and symmetric with a non-negative diagonal and |P0_ij| <= sqrt(P0_ii P0_jj)
+ * (sins_state_check_covariance), and the outputs of the restored run finite. Parameters
+ * and inputs of a state without a run, and inputs of any state, may hold any value: they
+ * are checked where they are used (exitInitializationMode, doStep). Restoring executes
  * nothing from the bytes. */
 #ifndef SINS_STATE_H
 #define SINS_STATE_H
@@ -38,8 +50,9 @@
 #include "sins_core.h"
 #include "sins_variables.h"
 
-#define SINS_STATE_VERSION 3u
+#define SINS_STATE_VERSION 4u
 #define SINS_STATE_HEADER 472u
+#define SINS_STATE_TRAILER 4u /* the CRC-32 */
 
 typedef struct {
     uint32_t phase;
@@ -55,9 +68,16 @@ size_t sins_state_size(const SinsModel *m);
 /* Serialize m into buf, which holds sins_state_size(m) bytes. */
 void sins_state_write(const SinsModel *m, unsigned char *buf);
 
-/* Check the layout of a blob (magic, version, sizes, finite values) without restoring it.
- * Returns 0, or -1 with the reason in msg. */
+/* Check a blob (everything above but n against the model and the restored outputs) without
+ * restoring it. Returns 0, or -1 with the reason in msg. */
 int sins_state_check(const unsigned char *buf, size_t size, char *msg, size_t msg_size);
+
+/* 0 if p (n x n, row-major) can be a covariance: finite, symmetric, a non-negative diagonal
+ * and |p_ij| <= sqrt(p_ii p_jj) (up to rounding); else -1 with the reason in msg. */
+int sins_state_check_covariance(const double *p, int n, char *msg, size_t msg_size);
+
+/* CRC-32 (IEEE 802.3, reflected, as zlib's crc32) of size bytes. */
+uint32_t sins_crc32(const unsigned char *bytes, size_t size);
 
 /* Restore m from buf (size bytes). Returns 0; or -1 (-2 out of memory) with the reason
  * in msg and m unchanged. */

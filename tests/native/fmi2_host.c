@@ -5,7 +5,9 @@
  * in every 25th repeat, the 27-state model; the defaults otherwise), initialises,
  * takes 1000 steps of 0.01 s with changing inputs, saves, serializes, restores and frees
  * FMU states, then terminates and frees the instance. Every 10th repeat also checks the
- * error paths (a bad parameter fails every doStep; a NaN input fails one). Exit code 0
+ * error paths (a call in the wrong phase is refused and changes nothing; a NaN input and
+ * h = 0 fail one step; a bad parameter fails exitInitializationMode, after which doStep and
+ * getFMUstate are refused and reset starts a good run). Exit code 0
  * means every call returned what it should; built with -fsanitize=address,undefined (or
  * run under valgrind) it also means no leak and no undefined behaviour. */
 #include <dlfcn.h>
@@ -41,6 +43,7 @@ typedef struct {
     fmi2EnterInitializationModeTYPE *enter;
     fmi2ExitInitializationModeTYPE *exit_init;
     fmi2TerminateTYPE *terminate;
+    fmi2ResetTYPE *reset;
     fmi2SetRealTYPE *set_real;
     fmi2SetIntegerTYPE *set_integer;
     fmi2GetRealTYPE *get_real;
@@ -70,6 +73,7 @@ static int load(void *lib, Api *api)
     LOAD(enter, "fmi2EnterInitializationMode");
     LOAD(exit_init, "fmi2ExitInitializationMode");
     LOAD(terminate, "fmi2Terminate");
+    LOAD(reset, "fmi2Reset");
     LOAD(set_real, "fmi2SetReal");
     LOAD(set_integer, "fmi2SetInteger");
     LOAD(get_real, "fmi2GetReal");
@@ -118,7 +122,9 @@ static int one_repeat(const Api *api, const char *guid, int repeat)
     CHECK(api->set_integer(c, &MODE, 1, &mode) == fmi2OK);
     CHECK(api->set_integer(c, &VERTICAL, 1, &vertical) == fmi2OK);
     CHECK(api->set_integer(c, &SEED, 1, &seed) == fmi2OK);
+    CHECK(api->do_step(c, 0.0, 0.01, fmi2False) == fmi2Error); /* not yet in step mode */
     CHECK(api->exit_init(c) == fmi2OK);
+    CHECK(api->exit_init(c) == fmi2Error && api->enter(c) == fmi2Error);
     for (k = 0; k < 1000; ++k) {
         value = 1e-6 * sin(0.01 * k);
         CHECK(api->set_real(c, &GYRO_BIAS_INPUT_X, 1, &value) == fmi2OK);
@@ -152,6 +158,8 @@ static int one_repeat(const Api *api, const char *guid, int repeat)
         CHECK(api->do_step(c, 10.0, 0.0, fmi2False) == fmi2Error);
     }
     CHECK(api->terminate(c) == fmi2OK);
+    CHECK(api->do_step(c, 10.0, 0.01, fmi2False) == fmi2Error); /* terminated */
+    CHECK(api->get_real(c, &POSITION_NORTH, 1, &value) == fmi2OK && value == after);
     api->free_instance(c);
     if (repeat % 10 == 0) { /* a bad parameter: initialisation ends, every doStep fails */
         const fmi2Real bad = -1.0;
@@ -159,12 +167,18 @@ static int one_repeat(const Api *api, const char *guid, int repeat)
                              fmi2False);
         CHECK(c != NULL);
         CHECK(api->enter(c) == fmi2OK);
+        CHECK(api->get_state(c, &saved) == fmi2OK); /* in initialization mode */
         CHECK(api->set_real(c, &ARW, 1, &bad) == fmi2OK);
-        CHECK(api->exit_init(c) == fmi2OK);
+        CHECK(api->exit_init(c) == fmi2Error);
         CHECK(api->do_step(c, 0.0, 0.01, fmi2False) == fmi2Error);
         CHECK(api->do_step(c, 0.0, 0.01, fmi2False) == fmi2Error);
-        CHECK(api->get_state(c, &saved) == fmi2OK && api->set_state(c, saved) == fmi2OK);
+        CHECK(api->get_state(c, &copy) == fmi2Error && copy == NULL); /* error state */
+        CHECK(api->set_state(c, saved) == fmi2OK); /* back to initialization mode */
         CHECK(api->free_state(c, &saved) == fmi2OK);
+        CHECK(api->exit_init(c) == fmi2OK && api->do_step(c, 0.0, 0.01, fmi2False) == fmi2OK);
+        CHECK(api->reset(c) == fmi2OK && api->enter(c) == fmi2OK);
+        CHECK(api->exit_init(c) == fmi2OK && api->do_step(c, 0.0, 0.01, fmi2False) == fmi2OK);
+        CHECK(api->terminate(c) == fmi2OK);
         api->free_instance(c);
     }
     return 0;
@@ -173,7 +187,7 @@ static int one_repeat(const Api *api, const char *guid, int repeat)
 int main(int argc, char **argv)
 {
     void *lib;
-    Api api;
+    Api api = {0}; /* zeroed: GCC cannot see that load() fills every field */
     int repeat, repeats;
     if (argc != 4) {
         fprintf(stderr, "usage: %s LIBRARY GUID REPEATS\n", argv[0]);

@@ -4,7 +4,9 @@
  * Each repeat instantiates, sets parameters (every error source in every 25th repeat),
  * initialises, takes 1000 steps of 0.01 s, saves, serializes, deserializes and restores FMU
  * states (the restored run must repeat itself exactly), and every 10th repeat checks the
- * error paths (a NaN input fails a step; a bad parameter fails every step). Exit code 0
+ * error paths (a call in the wrong phase is refused; a NaN input fails a step; a bad
+ * parameter fails exitInitializationMode, after which doStep is refused and reset starts a
+ * good run). Exit code 0
  * means every call returned what it should; built with -fsanitize=address,undefined it
  * also means no leak and no undefined behaviour. */
 #include <dlfcn.h>
@@ -32,6 +34,7 @@ typedef struct {
     fmi3EnterInitializationModeTYPE *enter;
     fmi3ExitInitializationModeTYPE *exit_init;
     fmi3TerminateTYPE *terminate;
+    fmi3ResetTYPE *reset;
     fmi3SetFloat64TYPE *set_float64;
     fmi3GetFloat64TYPE *get_float64;
     fmi3SetInt32TYPE *set_int32;
@@ -60,6 +63,7 @@ static int load(void *lib, Api *api)
     LOAD(enter, "fmi3EnterInitializationMode");
     LOAD(exit_init, "fmi3ExitInitializationMode");
     LOAD(terminate, "fmi3Terminate");
+    LOAD(reset, "fmi3Reset");
     LOAD(set_float64, "fmi3SetFloat64");
     LOAD(get_float64, "fmi3GetFloat64");
     LOAD(set_int32, "fmi3SetInt32");
@@ -110,7 +114,10 @@ static int one_repeat(const Api *api, const char *token, int repeat)
         CHECK(api->set_float64(c, SOURCES, 8, SOURCE_VALUES, 8) == fmi3OK);
     }
     CHECK(api->set_int32(c, INTEGERS, 3, integers, 3) == fmi3OK);
+    CHECK(step(api, c, 0.0, 0.01) == fmi3Error); /* not yet in step mode */
     CHECK(api->exit_init(c) == fmi3OK);
+    CHECK(api->exit_init(c) == fmi3Error);
+    CHECK(api->enter(c, fmi3False, 0.0, 0.0, fmi3False, 0.0) == fmi3Error);
     for (k = 0; k < 1000; ++k) {
         value = 1e-6 * sin(0.01 * k);
         CHECK(api->set_float64(c, &GYRO_BIAS_INPUT_X, 1, &value, 1) == fmi3OK);
@@ -143,6 +150,7 @@ static int one_repeat(const Api *api, const char *token, int repeat)
         CHECK(step(api, c, 10.0, 0.01) == fmi3Error);
     }
     CHECK(api->terminate(c) == fmi3OK);
+    CHECK(step(api, c, 10.0, 0.01) == fmi3Error); /* terminated */
     api->free_instance(c);
     if (repeat % 10 == 0) {
         const fmi3Float64 bad = -1.0;
@@ -151,9 +159,14 @@ static int one_repeat(const Api *api, const char *token, int repeat)
         CHECK(c != NULL);
         CHECK(api->enter(c, fmi3False, 0.0, 0.0, fmi3False, 0.0) == fmi3OK);
         CHECK(api->set_float64(c, &ARW, 1, &bad, 1) == fmi3OK);
-        CHECK(api->exit_init(c) == fmi3OK);
+        CHECK(api->exit_init(c) == fmi3Error);
         CHECK(step(api, c, 0.0, 0.01) == fmi3Error);
         CHECK(step(api, c, 0.0, 0.01) == fmi3Error);
+        CHECK(api->get_state(c, &saved) == fmi3Error && saved == NULL); /* error state */
+        CHECK(api->reset(c) == fmi3OK);
+        CHECK(api->enter(c, fmi3False, 0.0, 0.0, fmi3False, 0.0) == fmi3OK);
+        CHECK(api->exit_init(c) == fmi3OK && step(api, c, 0.0, 0.01) == fmi3OK);
+        CHECK(api->terminate(c) == fmi3OK);
         api->free_instance(c);
     }
     return 0;
@@ -162,7 +175,7 @@ static int one_repeat(const Api *api, const char *token, int repeat)
 int main(int argc, char **argv)
 {
     void *lib;
-    Api api;
+    Api api = {0}; /* zeroed: GCC cannot see that load() fills every field */
     int repeat, repeats;
     if (argc != 4) {
         fprintf(stderr, "usage: %s LIBRARY TOKEN REPEATS\n", argv[0]);
