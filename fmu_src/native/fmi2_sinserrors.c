@@ -253,7 +253,7 @@ fmi2Status fmi2GetReal(fmi2Component c, const fmi2ValueReference vr[], size_t nv
     CHECK_ARRAYS(inst, fmi2GetReal, vr, nvr, value)
     for (i = 0; i < nvr; ++i) {
         if (sins_instance_get_real(&inst->core, vr[i], &value[i]) != SINS_OK) {
-            return status_of(inst, SINS_ERROR);
+            return error(inst, __func__, inst->core.message);
         }
     }
     return fmi2OK;
@@ -268,7 +268,7 @@ fmi2Status fmi2GetInteger(fmi2Component c, const fmi2ValueReference vr[], size_t
     for (i = 0; i < nvr; ++i) {
         int v;
         if (sins_instance_get_integer(&inst->core, vr[i], &v) != SINS_OK) {
-            return status_of(inst, SINS_ERROR);
+            return error(inst, __func__, inst->core.message);
         }
         value[i] = v;
     }
@@ -284,7 +284,7 @@ fmi2Status fmi2GetBoolean(fmi2Component c, const fmi2ValueReference vr[], size_t
     for (i = 0; i < nvr; ++i) {
         int v;
         if (sins_instance_get_boolean(&inst->core, vr[i], &v) != SINS_OK) {
-            return status_of(inst, SINS_ERROR);
+            return error(inst, __func__, inst->core.message);
         }
         value[i] = v ? fmi2True : fmi2False;
     }
@@ -308,7 +308,7 @@ fmi2Status fmi2SetReal(fmi2Component c, const fmi2ValueReference vr[], size_t nv
     CHECK_ARRAYS(inst, fmi2SetReal, vr, nvr, value)
     for (i = 0; i < nvr; ++i) {
         if (sins_instance_set_real(&inst->core, vr[i], value[i]) != SINS_OK) {
-            return status_of(inst, SINS_ERROR);
+            return error(inst, __func__, inst->core.message);
         }
     }
     return fmi2OK;
@@ -322,7 +322,7 @@ fmi2Status fmi2SetInteger(fmi2Component c, const fmi2ValueReference vr[], size_t
     CHECK_ARRAYS(inst, fmi2SetInteger, vr, nvr, value)
     for (i = 0; i < nvr; ++i) {
         if (sins_instance_set_integer(&inst->core, vr[i], value[i]) != SINS_OK) {
-            return status_of(inst, SINS_ERROR);
+            return error(inst, __func__, inst->core.message);
         }
     }
     return fmi2OK;
@@ -336,7 +336,7 @@ fmi2Status fmi2SetBoolean(fmi2Component c, const fmi2ValueReference vr[], size_t
     CHECK_ARRAYS(inst, fmi2SetBoolean, vr, nvr, value)
     for (i = 0; i < nvr; ++i) {
         if (sins_instance_set_boolean(&inst->core, vr[i], value[i] != fmi2False) != SINS_OK) {
-            return status_of(inst, SINS_ERROR);
+            return error(inst, __func__, inst->core.message);
         }
     }
     return fmi2OK;

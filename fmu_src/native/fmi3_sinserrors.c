@@ -176,7 +176,7 @@ fmi3Status fmi3GetFloat64(fmi3Instance instance, const fmi3ValueReference valueR
             values[i] = sins_instance_time(&inst->core);
         } else if (sins_instance_get_real(&inst->core, valueReferences[i], &values[i]) !=
                    SINS_OK) {
-            return status_of(inst, SINS_ERROR);
+            return error(inst, __func__, inst->core.message);
         }
     }
     return fmi3OK;
@@ -190,7 +190,7 @@ fmi3Status fmi3SetFloat64(fmi3Instance instance, const fmi3ValueReference valueR
     CHECK_ARRAYS(inst, fmi3SetFloat64, valueReferences, nValueReferences, values, nValues)
     for (i = 0; i < nValueReferences; ++i) {
         if (sins_instance_set_real(&inst->core, valueReferences[i], values[i]) != SINS_OK) {
-            return status_of(inst, SINS_ERROR);
+            return error(inst, __func__, inst->core.message);
         }
     }
     return fmi3OK;
@@ -205,7 +205,7 @@ fmi3Status fmi3GetInt32(fmi3Instance instance, const fmi3ValueReference valueRef
     for (i = 0; i < nValueReferences; ++i) {
         int v;
         if (sins_instance_get_integer(&inst->core, valueReferences[i], &v) != SINS_OK) {
-            return status_of(inst, SINS_ERROR);
+            return error(inst, __func__, inst->core.message);
         }
         values[i] = v;
     }
@@ -220,7 +220,7 @@ fmi3Status fmi3SetInt32(fmi3Instance instance, const fmi3ValueReference valueRef
     CHECK_ARRAYS(inst, fmi3SetInt32, valueReferences, nValueReferences, values, nValues)
     for (i = 0; i < nValueReferences; ++i) {
         if (sins_instance_set_integer(&inst->core, valueReferences[i], values[i]) != SINS_OK) {
-            return status_of(inst, SINS_ERROR);
+            return error(inst, __func__, inst->core.message);
         }
     }
     return fmi3OK;
@@ -235,7 +235,7 @@ fmi3Status fmi3GetBoolean(fmi3Instance instance, const fmi3ValueReference valueR
     for (i = 0; i < nValueReferences; ++i) {
         int v;
         if (sins_instance_get_boolean(&inst->core, valueReferences[i], &v) != SINS_OK) {
-            return status_of(inst, SINS_ERROR);
+            return error(inst, __func__, inst->core.message);
         }
         values[i] = v ? fmi3True : fmi3False;
     }
@@ -251,7 +251,7 @@ fmi3Status fmi3SetBoolean(fmi3Instance instance, const fmi3ValueReference valueR
     for (i = 0; i < nValueReferences; ++i) {
         if (sins_instance_set_boolean(&inst->core, valueReferences[i], values[i] ? 1 : 0) !=
             SINS_OK) {
-            return status_of(inst, SINS_ERROR);
+            return error(inst, __func__, inst->core.message);
         }
     }
     return fmi3OK;

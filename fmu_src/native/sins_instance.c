@@ -385,6 +385,12 @@ int sins_instance_do_step(SinsInstance *inst, double t, double h)
                  text);
         return step_failed(inst, t, why);
     }
+    if (run->time + h == run->time) {
+        sins_format_double(h, text, sizeof text);
+        snprintf(why, sizeof why,
+                 "communication step size %s s is lost in the rounding of the model time", text);
+        return step_failed(inst, t, why);
+    }
     remember(run, &undo);
     external_inputs(inst, ext);
     sins_stepper_set_external(run, ext);

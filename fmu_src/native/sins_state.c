@@ -222,7 +222,7 @@ static int check_run(const unsigned char *buf, uint32_t n, char *msg, size_t msg
     if (!(isfinite(block_step) && block_step >= 0.0 && isfinite(last_step) &&
           last_step >= 0.0) ||
         (steps == 0) != (last_step == 0.0) || offset > SINS_BLOCK ||
-        (offset > 0) != (block_step > 0.0)) {
+        (offset > 0) != (block_step > 0.0) || (offset > 0 && block_step != last_step)) {
         return fail(msg, msg_size, "malformed state: covariance block fields");
     }
     if (finite_doubles(buf + 400, SINS_N_INPUTS, "an external sensor error is", msg,

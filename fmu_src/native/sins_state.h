@@ -35,7 +35,8 @@
  * and, for a run, every value is one the run can hold: parameters that validate (they
  * define n, which must match), time finite and >= 0 and 0 exactly when no step was taken,
  * external errors and z finite, step sizes finite and >= 0 (the last one 0 exactly when no
- * step was taken), the block offset 0 .. SINS_BLOCK and non-zero exactly when a block runs,
+ * step was taken), the block offset 0 .. SINS_BLOCK and non-zero exactly when a block runs
+ * (whose step size is then the last one),
  * P0 finite and symmetric with a non-negative diagonal and |P0_ij| <= sqrt(P0_ii P0_jj)
  * (sins_state_check_covariance), and the outputs of the restored run finite. Parameters
  * and inputs of a state without a run, and inputs of any state, may hold any value: they
