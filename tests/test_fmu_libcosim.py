@@ -10,12 +10,14 @@ behind when it aborts) stay there.
 Measured with libcosim 0.11.2 (libcosimpy 0.0.6): an FMU that fails
 fmi2ExitInitializationMode makes libcosim call std::terminate (fixed_step_algorithm's
 initialize() runs the FMU calls on its thread pool without catching; do_step catches). So
-SinsErrors logs a bad parameter at exitInitializationMode and fails every doStep instead;
-the tests below hold libcosim to the full contract: an error return, the variable named in
-the log, and a process that lives on. (Measured before the FMU stopped raising: an exception
-in a pythonfmu slave frees the Python instance, and libcosim's later fmi2Terminate then
-segfaulted during interpreter shutdown. The driver still tears the execution down before it
-exits, as a careful host does.)
+the Python FMU logs a bad parameter at exitInitializationMode and fails every doStep
+instead; the tests below hold libcosim to the full contract: an error return, the variable
+named in the log, and a process that lives on. The native FMUs fail exitInitializationMode
+as the standard has it, so libcosim aborts on their bad parameters (tests/test_native_fmu.py
+documents it); a non-finite input mid-run is a path that works for both. (Measured before
+the FMU stopped raising: an exception in a pythonfmu slave frees the Python instance, and
+libcosim's later fmi2Terminate then segfaulted during interpreter shutdown. The driver still
+tears the execution down before it exits, as a careful host does.)
 """
 
 from __future__ import annotations
@@ -324,20 +326,22 @@ def test_rejected_at_initialisation_without_killing_the_importer(
     assert not phase["ok"] and phase["error"], _describe(run)
 
 
+@pytest.mark.parametrize("fmu", ["python", "native"])
 @pytest.mark.parametrize(
     ("variable", "value"),
     [("gyro.bias_input.x", math.nan), ("accel.noise_input.z", math.inf)],
     ids=["nan-gyro-bias-input", "inf-accel-noise-input"],
 )
 def test_non_finite_input_fails_the_step_and_the_importer_survives(
-    fmu_path: Path, tmp_path: Path, variable: str, value: float
+    request: pytest.FixtureRequest, fmu: str, tmp_path: Path, variable: str, value: float
 ) -> None:
-    """A NaN/Inf input set mid-run (override manipulator) fails doStep; the process lives."""
+    """A NaN/Inf input set mid-run (override manipulator) fails doStep; the process lives
+    (the Python FMU and the native FMI 2.0 FMU alike)."""
     vr = VARIABLES.index(BY_NAME[variable])
     assert BY_NAME[variable].causality == "input"
     run = _run_libcosim(
         tmp_path,
-        fmu_path,
+        request.getfixturevalue("fmu_path" if fmu == "python" else "native_fmi2_path"),
         {
             "instances": [_instance("sins", NOISY)],
             "phases": [

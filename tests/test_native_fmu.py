@@ -12,9 +12,11 @@ cos and sin may differ from numpy's in the last bit; DESIGN 3.5).
 
 from __future__ import annotations
 
+import binascii
 import ctypes
 import math
 import shutil
+import signal
 import subprocess
 import xml.etree.ElementTree as ET
 import zipfile
@@ -283,21 +285,41 @@ def test_paper_sigmas_at_180_s(native_fmu: Path, step: float) -> None:
 
 
 # -- bad input ------------------------------------------------------------------------------
+def _initialise_failing(inst: Instance, start: dict[str, Any]) -> list[str]:
+    """Set ``start`` in Initialization Mode; fmi2ExitInitializationMode must fail. Returns
+    the messages logged by then."""
+    inst.slave.setupExperiment(startTime=0.0)
+    inst.slave.enterInitializationMode()
+    inst.set(start)
+    with pytest.raises(FMICallException, match="fmi2ExitInitializationMode"):
+        inst.slave.exitInitializationMode()
+    inst.failed = True
+    return inst.messages()
+
+
 @pytest.mark.parametrize(("start", "words"), BAD_STARTS)
-def test_bad_parameter_is_logged_and_every_step_fails(
+def test_bad_parameter_fails_exit_initialization_mode_with_the_message(
     native_fmi2_path: Path, start: dict[str, Any], words: tuple[str, ...]
 ) -> None:
+    """The standard's way: fmi2ExitInitializationMode returns fmi2Error with the message;
+    the instance is then in the error state, where every doStep is refused with the reason,
+    until a reset starts again."""
     with Instance(native_fmi2_path) as inst:
-        inst.initialise(start)  # exitInitializationMode returns fmi2OK (libcosim policy)
-        init_messages = inst.messages()
+        init_messages = _initialise_failing(inst, start)
         for _ in range(2):
             with pytest.raises(FMICallException):
                 inst.slave.doStep(currentCommunicationPoint=0.0, communicationStepSize=0.5)
-        inst.failed = True
-    assert any("exitInitializationMode" in m and all(w in m for w in words) for m in init_messages)
-    step_messages = [m for m in inst.messages() if m.startswith("doStep")]
-    assert len(step_messages) == 2 and all(all(w in m for w in words) for m in step_messages)
-    with pytest.raises(Exception, match="fmi2DoStep"):
+        step_messages = [m for m in inst.messages() if m.startswith("fmi2DoStep")]
+        inst.slave.reset()
+        inst.initialise()
+        inst.step(0.5)
+        inst.failed = False
+    assert init_messages[-1].startswith("exitInitializationMode: invalid parameter")
+    assert all(w in init_messages[-1] for w in words), init_messages
+    assert len(step_messages) == 2, inst.messages()
+    for m in step_messages:
+        assert "error state" in m and all(w in m for w in words), m
+    with pytest.raises(Exception, match="fmi2ExitInitializationMode"):
         _simulate(native_fmi2_path, start, stop_time=1.0)
 
 
@@ -322,7 +344,7 @@ def test_message_text_mirrors_params_validate(native_fmi2_path: Path) -> None:
         with pytest.raises(ValueError) as info:
             validate(params)
         with Instance(native_fmi2_path) as inst:
-            inst.initialise(start)
+            _initialise_failing(inst, start)
         assert any(str(info.value) in m for m in inst.messages()), (info.value, inst.messages())
 
 
@@ -364,11 +386,20 @@ def test_fixed_parameter_cannot_change_after_initialisation(native_fmi2_path: Pa
         inst.initialise()
         with pytest.raises(FMICallException):
             inst.set({"gyro.arw": 1e-3})
+        in_use = inst.slave.getReal([inst.vars["gyro.arw"].valueReference])[0]
         inst.failed = True
     assert any("gyro.arw" in m and "fixed parameter" in m for m in inst.messages())
+    assert in_use == SinsParameters().gyro.arw  # the value in use is still reported
 
 
 # -- FMU state ------------------------------------------------------------------------------
+def sealed(blob: bytes | bytearray) -> bytes:
+    """The state blob with its CRC-32 trailer recomputed (binascii.crc32 is zlib's CRC-32),
+    so that a changed field meets the value checks rather than the checksum."""
+    body = bytes(blob[:-4])
+    return body + binascii.crc32(body).to_bytes(4, "little")
+
+
 def _continued_elsewhere(fmi2_fmu: Path, blob: bytes, steps: list[float]) -> np.ndarray:
     """The run a fresh FMI 2.0 instance (default parameters) continues from ``blob``."""
     with Instance(fmi2_fmu) as other:
@@ -395,26 +426,61 @@ def test_get_set_state_restores_the_run_exactly(native_fmi2_path: Path) -> None:
     # a fresh instance with other (default) parameters takes the whole state over
     np.testing.assert_array_equal(_continued_elsewhere(native_fmi2_path, blob, steps), first)
     assert bytes(blob[:16]) == b"SinsErrorsNative"
-    assert int.from_bytes(bytes(blob[16:20]), "little") == 3  # layout version
+    assert int.from_bytes(bytes(blob[16:20]), "little") == 4  # layout version
+    assert int.from_bytes(bytes(blob[20:24]), "little") == len(blob) == 476 + 8 * (27 + 27**2)
+    assert int.from_bytes(bytes(blob[-4:]), "little") == binascii.crc32(bytes(blob[:-4]))
     offset = int.from_bytes(bytes(blob[464:472]), "little")
     assert 0 < offset < 128  # inside a block (SINS_BLOCK, sins_kernels.h)
 
 
-@pytest.mark.parametrize(
-    "corrupt",
-    [
-        lambda b: b"SinsErrors-FMUstate\n" + b[20:],  # the Python FMU's format
-        lambda b: b[:16] + (2).to_bytes(4, "little") + b[20:],  # an older version
-        lambda b: b[:464] + (129).to_bytes(8, "little") + b[472:],  # offset past the block
-        lambda b: b[:448] + np.float64(0.0).tobytes() + b[456:],  # offset without a block
-        lambda b: b[:24] + (9).to_bytes(4, "little") + b[28:],  # unknown life-cycle phase
-        lambda b: b[:-8],  # truncated
-        lambda b: b[:-8] + np.float64(np.nan).tobytes(),  # NaN in P
-        lambda b: b"",
-    ],
-    ids=["foreign", "version", "offset", "block", "phase", "truncated", "nan", "empty"],
-)
-def test_malformed_serialized_state_is_rejected(native_fmi2_path: Path, corrupt: Any) -> None:
+def _f64(value: float) -> bytes:
+    return np.float64(value).tobytes()
+
+
+def _p(blob: bytes, i: int, j: int) -> int:
+    """Byte offset of P0[i, j] in a state blob (sins_state.h)."""
+    n = int.from_bytes(blob[28:32], "little")
+    return 472 + 8 * (n + i * n + j)
+
+
+CORRUPTIONS: dict[str, tuple[Any, str]] = {
+    # name: (blob -> corrupted blob, words of the message)
+    "foreign": (lambda b: b"SinsErrors-FMUstate\n" + b[20:], "magic"),
+    "version-3": (lambda b: sealed(b[:16] + (3).to_bytes(4, "little") + b[20:]), "version 3"),
+    "newer": (lambda b: sealed(b[:16] + (5).to_bytes(4, "little") + b[20:]), "newer"),
+    "crc": (lambda b: b[:-1] + bytes([b[-1] ^ 1]), "CRC-32"),
+    "flipped-bit": (lambda b: b[:500] + bytes([b[500] ^ 8]) + b[501:], "CRC-32"),
+    "offset": (lambda b: sealed(b[:464] + (129).to_bytes(8, "little") + b[472:]), "block"),
+    "block": (lambda b: sealed(b[:448] + _f64(0.0) + b[456:]), "block"),
+    "block-step": (lambda b: sealed(b[:448] + _f64(0.25) + b[456:]), "block"),
+    "phase": (lambda b: sealed(b[:24] + (9).to_bytes(4, "little") + b[28:]), "phase"),
+    "phase-without-run": (lambda b: sealed(b[:24] + (2).to_bytes(4, "little") + b[28:]), "run"),
+    "negative-time": (lambda b: sealed(b[:376] + _f64(-1.0) + b[384:]), "time"),
+    "truncated": (lambda b: b[:-8], "size"),
+    "extended": (lambda b: b + b"\0" * 8, "size"),
+    "nan-in-P": (lambda b: sealed(b[:-12] + _f64(np.nan) + b[-4:]), "covariance"),
+    "inf-in-z": (lambda b: sealed(b[:472] + _f64(np.inf) + b[480:]), "model state"),
+    "negative-variance": (
+        lambda b: sealed(b[: _p(b, 0, 0)] + _f64(-1.0) + b[_p(b, 0, 0) + 8 :]),
+        "diagonal",
+    ),
+    "asymmetric-P": (
+        lambda b: sealed(b[: _p(b, 0, 1)] + _f64(1e-3) + b[_p(b, 0, 1) + 8 :]),
+        "symmetric",
+    ),
+    "bad-parameter": (lambda b: sealed(b[:48] + _f64(-1.0) + b[56:]), "gyro.arw"),
+    # position north and east errors (states 6, 7) whose horizontal error overflows
+    "huge-position": (
+        lambda b: sealed(b[: 472 + 48] + _f64(1.7e308) * 2 + b[472 + 64 :]),
+        "position_error.horizontal would not be finite",
+    ),
+    "empty": (lambda b: b"", "magic"),
+}
+
+
+@pytest.mark.parametrize("corruption", list(CORRUPTIONS), ids=list(CORRUPTIONS))
+def test_malformed_serialized_state_is_rejected(native_fmi2_path: Path, corruption: str) -> None:
+    corrupt, words = CORRUPTIONS[corruption]
     with Instance(native_fmi2_path) as inst:
         inst.initialise(ALL_SOURCES)
         inst.run([0.5] * 5)  # a block is running
@@ -423,11 +489,17 @@ def test_malformed_serialized_state_is_rejected(native_fmi2_path: Path, corrupt:
         inst.slave.freeFMUstate(state)
         before = inst.output_array()
         bad = corrupt(blob)
+        assert bad != blob
         with pytest.raises(FMICallException):
-            inst.slave.deSerializeFMUstate(bad if bad else b"\0")
+            restored = inst.slave.deSerializeFMUstate(bad if bad else b"\0")
+            try:  # a blob whose fields agree can still fail where the model is rebuilt
+                inst.slave.setFMUstate(restored)
+            finally:
+                inst.slave.freeFMUstate(restored)
         np.testing.assert_array_equal(inst.output_array(), before)
         inst.step(0.5)  # still usable
-    assert any("rejected state" in m for m in inst.messages())
+    rejected = [m for m in inst.messages() if "rejected state" in m]
+    assert rejected and words in rejected[-1], inst.messages()
 
 
 def test_state_blob_with_other_model_size_is_rejected_at_set(native_fmi2_path: Path) -> None:
@@ -439,7 +511,7 @@ def test_state_blob_with_other_model_size_is_rejected_at_set(native_fmi2_path: P
         inst.slave.freeFMUstate(state)
         # claim a gyro turn-on bias (3 more states) without the bytes for them
         blob[48 + 8 * 1 : 48 + 8 * 2] = np.float64(1e-5).tobytes()
-        restored = inst.slave.deSerializeFMUstate(bytes(blob))
+        restored = inst.slave.deSerializeFMUstate(sealed(blob))
         with pytest.raises(FMICallException):
             inst.slave.setFMUstate(restored)
         inst.slave.freeFMUstate(restored)
@@ -630,9 +702,15 @@ def test_libcosim_runs_the_native_fmu_with_the_fmpy_results(
     _assert_nontrivial(_libcosim_path(run, "a"))
 
 
-def test_libcosim_survives_a_bad_parameter_of_the_native_fmu(
+def test_libcosim_aborts_on_a_bad_parameter_of_the_native_fmu_after_logging_it(
     native_fmi2_path: Path, tmp_path: Path
 ) -> None:
+    """Documents libcosim 0.11.2 (libcosimpy 0.0.6): it reads the outputs in Initialization
+    Mode, which the FMU refuses for a bad parameter (fmi2GetReal: fmi2Error, the parameter
+    named; with that read allowed, fmi2ExitInitializationMode's fmi2Error does the same),
+    and libcosim calls std::terminate: the host process aborts after the FMU's message is
+    logged. So with libcosim, validate the start values first (sinsfmu.params.validate), or
+    run the execution in a child process, as these tests do."""
     from test_fmu_libcosim import _describe, _instance, _run_libcosim
 
     run = _run_libcosim(
@@ -640,11 +718,37 @@ def test_libcosim_survives_a_bad_parameter_of_the_native_fmu(
         native_fmi2_path,
         {"instances": [_instance("bad", {"gyro.arw": -1.0})], "phases": [{"steps": 4}]},
     )
+    assert run["returncode"] == -signal.SIGABRT and not run["done"], _describe(run)
+    assert run["started"] == [0] and run["phases"] == [], _describe(run)
+    logged = [line for line in run["stdout"].splitlines() if "FMI status=error" in line]
+    assert logged and "gyro.arw" in logged[0] and ">= 0" in logged[0], _describe(run)
+    assert "terminate called" in run["stderr"] and "gyro.arw" in run["stderr"], _describe(run)
+
+
+def test_libcosim_survives_a_non_finite_result_of_the_native_fmu(
+    native_fmi2_path: Path, tmp_path: Path
+) -> None:
+    """A path that works with libcosim: an input that overflows the model mid-run fails
+    fmi2DoStep with a message (the step is undone), libcosim reports it and lives on."""
+    from test_fmu_libcosim import NOISY, _describe, _instance, _run_libcosim
+
+    from sinsfmu.variables import BY_NAME
+
+    vr = VARIABLES.index(BY_NAME["accel.bias_input.x"])
+    run = _run_libcosim(
+        tmp_path,
+        native_fmi2_path,
+        {
+            "instances": [_instance("sins", NOISY)],
+            "phases": [{"steps": 4}, {"steps": 40, "override": [["sins", vr, 1.7e308]]}],
+        },
+    )
     assert run["returncode"] == 0 and run["done"], _describe(run)
-    (phase,) = run["phases"]
-    assert not phase["ok"] and phase["error"], _describe(run)
-    text = run["stdout"] + run["stderr"]
-    assert "gyro.arw" in text and ">= 0" in text, _describe(run)
+    good, failed = run["phases"]
+    assert good["ok"] and not failed["ok"] and "sins" in failed["error"], _describe(run)
+    assert 4 * 500_000_000 < failed["time_ns"] < 44 * 500_000_000  # some steps succeeded
+    assert "would not be finite" in run["stdout"], _describe(run)
+    assert np.all(np.isfinite(failed["last"]["sins"]))
 
 
 # -- FMI 3.0 specifics ----------------------------------------------------------------------
@@ -742,20 +846,27 @@ def _date(text: str) -> str:
     ],
     ids=["negative-arw", "unknown-mode", "inf-input-start"],
 )
-def test_fmi3_bad_parameter_is_logged_and_every_step_fails(
+def test_fmi3_bad_parameter_fails_exit_initialization_mode_with_the_message(
     native_fmi3_path: Path, start: dict[str, Any], words: tuple[str, ...]
 ) -> None:
     inst = Fmi3Instance(native_fmi3_path)
     try:
-        inst.initialise(start)
+        with pytest.raises(Exception, match="fmi3ExitInitializationMode"):
+            inst.initialise(start)
         for _ in range(2):
             with pytest.raises(Exception, match="fmi3DoStep"):
                 inst.step(0.5)
-    finally:
+        inst.slave.reset()
+        inst.initialise({})
+        inst.step(0.5)
+        inst.close()
+    except BaseException:
         inst.slave.freeInstance()
+        raise
     init = [m for m in inst.messages if m.startswith("exitInitializationMode")]
     assert init and all(w in init[0] for w in words), inst.messages
-    assert len([m for m in inst.messages if m.startswith("doStep")]) == 2
+    steps = [m for m in inst.messages if m.startswith("fmi3DoStep")]
+    assert len(steps) == 2 and all("error state" in m and words[0] in m for m in steps)
 
 
 def test_fmi3_non_finite_input_and_bad_step_fail_and_leave_the_state(

@@ -20,7 +20,7 @@ from typing import Any
 import numpy as np
 import pytest
 from fmu_driver import OUTPUT_NAMES, Instance
-from test_native_fmu import ALL_SOURCES, Fmi3Instance
+from test_native_fmu import ALL_SOURCES, Fmi3Instance, sealed
 
 STEPS = [0.5] * 6 + [0.01, 2.0] + [0.5] * 4
 """A block of repeated steps, other sizes, and a block again."""
@@ -172,7 +172,20 @@ def test_enter_initialization_mode_after_stepping_is_refused_and_the_run_goes_on
     assert face.time == reference.time and face.time > 0.0
 
 
-CALLS: dict[str, tuple[Callable[[Face], None], Callable[[Face], object], str, str]] = {
+def _terminated(face: Face, start: dict[str, Any] | None = None) -> None:
+    face.initialise(start)
+    face.run([0.5] * 3)
+    face.slave.terminate()
+
+
+def _failed_initialisation(face: Face) -> None:
+    face.enter()
+    face.set({"gyro.arw": -1.0})
+    with pytest.raises(Exception, match="ExitInitializationMode"):
+        face.slave.exitInitializationMode()
+
+
+CALLS: dict[str, tuple[Callable[[Face], object], Callable[[Face], object], str, str]] = {
     # name: (bring the instance to a phase, the wrong call, function, phase words)
     "step-when-instantiated": (lambda f: None, lambda f: f.step(0.5), "DoStep", "instantiated"),
     "step-in-initialization-mode": (
@@ -200,31 +213,24 @@ CALLS: dict[str, tuple[Callable[[Face], None], Callable[[Face], object], str, st
         "initialization mode",
     ),
     "step-after-terminate": (
-        lambda f: (f.initialise(), f.run([0.5] * 3), f.slave.terminate()),
+        _terminated,
         lambda f: f.step(0.5),
         "DoStep",
         "terminated",
     ),
     "set-input-after-terminate": (
-        lambda f: (f.initialise(), f.run([0.5] * 3), f.slave.terminate()),
+        _terminated,
         lambda f: f.set({"gyro.bias_input.x": 1e-6}),
         "Set",
         "terminated",
     ),
     "state-in-the-error-state": (
-        lambda f: (f.enter(), f.set({"gyro.arw": -1.0}), _swallow(f.slave.exitInitializationMode)),
+        _failed_initialisation,
         lambda f: f.state(),
         "GetFMUstate",
         "error state",
     ),
 }
-
-
-def _swallow(call: Callable[[], object]) -> None:
-    try:
-        call()
-    except Exception:  # the bad parameter's fmi2Error/fmi3Error, tested elsewhere
-        pass
 
 
 @pytest.mark.parametrize("case", list(CALLS), ids=list(CALLS))
@@ -257,16 +263,22 @@ def test_fmi3_enter_step_mode_is_refused_there_is_no_event_mode(
 
 
 # -- reset ----------------------------------------------------------------------------------
-PHASES: dict[str, Callable[[Face], None]] = {
+def _initialising(face: Face) -> None:
+    face.enter()
+    face.set({"gyro.arw": 3e-3, "seed": 9})
+
+
+def _stepping(face: Face) -> None:
+    face.initialise({**ALL_SOURCES, "mode": 2})
+    face.run(STEPS)
+
+
+PHASES: dict[str, Callable[[Face], object]] = {
     "instantiated": lambda f: None,
-    "initialization-mode": lambda f: (f.enter(), f.set({"gyro.arw": 3e-3, "seed": 9})),
-    "step-mode": lambda f: (f.initialise({**ALL_SOURCES, "mode": 2}), f.run(STEPS)),
-    "terminated": lambda f: (f.initialise(ALL_SOURCES), f.run(STEPS), f.slave.terminate()),
-    "error": lambda f: (
-        f.enter(),
-        f.set({"gyro.arw": -1.0}),
-        _swallow(f.slave.exitInitializationMode),
-    ),
+    "initialization-mode": _initialising,
+    "step-mode": _stepping,
+    "terminated": lambda f: _terminated(f, ALL_SOURCES),
+    "error": _failed_initialisation,
 }
 
 
@@ -382,12 +394,6 @@ def test_step_with_a_non_finite_result_fails_and_the_state_is_not_advanced(
 
 
 # -- corrupted state blobs ----------------------------------------------------------------------
-def sealed(blob: bytes | bytearray) -> bytes:
-    """The blob with its CRC-32 trailer recomputed (binascii.crc32 is zlib's CRC-32)."""
-    body = bytes(blob[:-4])
-    return body + struct.pack("<I", binascii.crc32(body))
-
-
 def _mutations(blob: bytes, rng: random.Random, count: int) -> list[tuple[str, bytes]]:
     """Byte flips, truncations, extensions (CRC left as is) and planted NaN/Inf/1e308
     doubles at 8-byte fields from the parameters on (CRC recomputed, so that only the value
