@@ -251,15 +251,14 @@ def test_call_in_the_wrong_phase_is_an_error_that_changes_nothing(
         np.testing.assert_array_equal(face.outputs(), reference.run([0.5] * 3)[-1])
 
 
-def test_fmi3_enter_step_mode_is_refused_there_is_no_event_mode(
-    open_face: Callable[[], Face], version: str
-) -> None:
-    if version != "fmi3":
-        pytest.skip("FMI 3.0 only")
-    face = open_face()
-    face.initialise()
-    _refused(face, face.slave.enterStepMode, "fmi3EnterStepMode", "no Event Mode")
-    face.step(0.5)  # still in step mode
+def test_fmi3_enter_step_mode_is_refused_there_is_no_event_mode(native_fmi3_path: Path) -> None:
+    face = Face(native_fmi3_path, "fmi3")
+    try:
+        face.initialise()
+        _refused(face, face.slave.enterStepMode, "fmi3EnterStepMode", "no Event Mode")
+        face.step(0.5)  # still in step mode
+    finally:
+        face.free()
 
 
 # -- reset ----------------------------------------------------------------------------------

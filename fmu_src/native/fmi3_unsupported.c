@@ -1,5 +1,6 @@
 /* The FMI 3.0 functions SinsErrors does not support: each logs why and returns fmi3Error
- * (the getters and setters of types it has no variables of succeed when asked for nothing).
+ * (the getters and setters of types it has no variables of succeed when asked for nothing
+ * in a phase a getter or setter is allowed in, fmi3_face.h).
  * Model Exchange and Scheduled Execution instantiation return NULL. Generated once from
  * FMPy's fmi3FunctionTypes.h (the signatures) and kept by hand since. */
 #include "fmi3_face.h"
@@ -727,8 +728,8 @@ fmi3Status fmi3GetOutputDerivatives(
     (void)orders;
     (void)values;
     (void)nValues;
-    return sins_fmi3_unsupported(instance, SINS_ANY_PHASE, "fmi3GetOutputDerivatives", nValueReferences,
-                                 "not provided (maxOutputDerivativeOrder is 0)");
+    return sins_fmi3_unsupported(instance, S_ | T_ | E_, "fmi3GetOutputDerivatives",
+                                 nValueReferences, "not provided (maxOutputDerivativeOrder is 0)");
 }
 
 fmi3Status fmi3ActivateModelPartition(

@@ -130,15 +130,16 @@ static void start_run(SinsInstance *inst)
     inst->outputs_stale = 0;
 }
 
-/* Before the run, the outputs of t = 0 for the values set so far (computed when read,
- * as the Reference FMUs compute their dirty values): SINS_ERROR (message) if they allow no
- * run. */
+/* Before the run (no run, outputs stale), the outputs of t = 0 for the values set so far
+ * (computed when read, as the Reference FMUs compute their dirty values): SINS_ERROR
+ * (message) if they allow no run. */
+/* kept out of the getter, whose every call would otherwise pay for its message buffer */
+#if defined(__GNUC__)
+__attribute__((noinline))
+#endif
 static int current_outputs(SinsInstance *inst, unsigned vr)
 {
     char why[512];
-    if (inst->model.has_run || !inst->outputs_stale) {
-        return SINS_OK;
-    }
     if (rejection(inst, why, sizeof why) != 0) {
         snprintf(inst->message, sizeof inst->message,
                  "%s cannot be computed in %s: %s", sins_variable_name(vr),
@@ -204,7 +205,7 @@ int sins_instance_get_real(SinsInstance *inst, unsigned vr, double *value)
     } else if (vr >= SINS_VR_FIRST_INPUT && vr < SINS_VR_FIRST_OUTPUT) {
         *value = inst->model.inputs[vr - SINS_VR_FIRST_INPUT];
     } else if (vr >= SINS_VR_FIRST_OUTPUT && vr < SINS_N_VARIABLES) {
-        if (current_outputs(inst, vr) != SINS_OK) {
+        if (inst->outputs_stale && current_outputs(inst, vr) != SINS_OK) {
             return SINS_ERROR;
         }
         *value = inst->outputs[vr - SINS_VR_FIRST_OUTPUT];
@@ -224,7 +225,7 @@ int sins_instance_set_real(SinsInstance *inst, unsigned vr, double value)
         *param = value; /* validated when initialisation ends */
     } else if (vr >= SINS_VR_FIRST_INPUT && vr < SINS_VR_FIRST_OUTPUT) {
         inst->model.inputs[vr - SINS_VR_FIRST_INPUT] = value; /* checked at doStep */
-        inst->outputs_stale = 1;
+        inst->outputs_stale |= !inst->model.has_run; /* a run's outputs change at doStep */
     } else if (vr >= SINS_VR_FIRST_OUTPUT && vr < SINS_N_VARIABLES) {
         snprintf(inst->message, sizeof inst->message, "%s is an output: it cannot be set",
                  sins_variable_name(vr));
@@ -345,11 +346,28 @@ static int undo_step(SinsInstance *inst, const StepUndo *undo)
     return 0;
 }
 
+typedef char outputs_in_fours[SINS_N_OUTPUTS % 4 == 0 ? 1 : -1]; /* not_finite's loop */
+
 /* The name of the first non-finite output or model state (out, the run's z), or NULL. */
 static const char *not_finite(const SinsStepper *run, const double out[SINS_N_OUTPUTS])
 {
     const double *z = sins_stepper_states(run);
+    /* x - x is NaN for NaN and +-Inf, else 0: one test per step; four independent sums
+     * so that the compiler can pack them (a reordered sum would not be the same) */
+    double sum[4] = {0.0, 0.0, 0.0, 0.0};
     int k;
+    for (k = 0; k + 4 <= SINS_N_OUTPUTS; k += 4) {
+        sum[0] += out[k] - out[k];
+        sum[1] += out[k + 1] - out[k + 1];
+        sum[2] += out[k + 2] - out[k + 2];
+        sum[3] += out[k + 3] - out[k + 3];
+    }
+    for (k = 0; k < run->sys.n; ++k) {
+        sum[0] += z[k] - z[k];
+    }
+    if (sum[0] + sum[1] + sum[2] + sum[3] == 0.0) {
+        return NULL;
+    }
     for (k = 0; k < SINS_N_OUTPUTS; ++k) {
         if (!isfinite(out[k])) {
             return sins_variable_name(SINS_VR_FIRST_OUTPUT + (unsigned)k);
