@@ -774,9 +774,9 @@ class Fmi3Instance:
     def _log(self, env: object, status: int, category: bytes, message: bytes) -> None:
         self.messages.append(message.decode("utf-8", "replace"))
 
-    def initialise(self, start: dict[str, Any]) -> None:
-        self.slave.enterInitializationMode()
-        for name, value in start.items():
+    def set(self, values: dict[str, Any]) -> None:
+        """Set variables by name (Float64, Int32 or Boolean)."""
+        for name, value in values.items():
             var = self.vars[name]
             setter = {
                 "Float64": self.slave.setFloat64,
@@ -784,6 +784,10 @@ class Fmi3Instance:
                 "Boolean": self.slave.setBoolean,
             }[var.type]
             setter([var.valueReference], [value])
+
+    def initialise(self, start: dict[str, Any]) -> None:
+        self.slave.enterInitializationMode()
+        self.set(start)
         self.slave.exitInitializationMode()
 
     def step(self, h: float) -> None:

@@ -38,7 +38,6 @@ class Face:
         self.slave: Any = self.driver.slave
         self.vars = self.driver.vars
         self._out = [self.vars[n].valueReference for n in OUTPUT_NAMES]
-        self.time = 0.0
 
     def messages(self) -> list[str]:
         if isinstance(self.driver, Instance):
@@ -51,17 +50,7 @@ class Face:
         self.slave.enterInitializationMode()
 
     def set(self, values: dict[str, Any]) -> None:
-        for name, value in values.items():
-            var = self.vars[name]
-            if self.version == "fmi2":
-                self.driver.set({name: value})  # type: ignore[union-attr]
-                continue
-            setter = {
-                "Float64": self.slave.setFloat64,
-                "Int32": self.slave.setInt32,
-                "Boolean": self.slave.setBoolean,
-            }[var.type]
-            setter([var.valueReference], [value])
+        self.driver.set(values)
 
     def initialise(self, start: dict[str, Any] | None = None) -> None:
         self.enter()
@@ -79,16 +68,21 @@ class Face:
             return np.array(self.slave.getReal(self._out))
         return np.array(self.slave.getFloat64(self._out))
 
+    @property
+    def time(self) -> float:
+        """The next communication point [s] (the drivers count the steps taken)."""
+        return self.driver.time
+
+    @time.setter
+    def time(self, value: float) -> None:
+        self.driver.time = value
+
     def step(self, h: float) -> None:
-        self.slave.doStep(self.time, h)
-        self.time += h
+        self.driver.step(h)
 
     def run(self, steps: list[float]) -> np.ndarray:
-        rows = []
-        for h in steps:
-            self.step(h)
-            rows.append(self.outputs())
-        return np.array(rows)
+        """The outputs (OUTPUT_NAMES order) after each step, one row per step."""
+        return self.driver.run(steps)
 
     def state(self) -> bytes:
         if self.version == "fmi2":
@@ -449,18 +443,14 @@ def test_fuzzed_state_blobs_are_refused_or_give_a_run_that_never_shows_a_non_fin
                     continue
                 try:
                     restored = inst.slave.deSerializeFMUstate(bad if bad else b"\0")
+                    try:  # the model is rebuilt, and its outputs checked, at setFMUstate
+                        inst.slave.setFMUstate(restored)
+                    finally:
+                        inst.slave.freeFMUstate(restored)
                 except Exception:
                     counts["refused"] += 1
                     np.testing.assert_array_equal(inst.output_array(), good)
                     continue
-                try:
-                    inst.slave.setFMUstate(restored)
-                except Exception:
-                    counts["refused"] += 1
-                    np.testing.assert_array_equal(inst.output_array(), good)
-                    continue
-                finally:
-                    inst.slave.freeFMUstate(restored)
                 counts["accepted"] += 1
                 # only planted values can pass the checksum; a non-finite one only where
                 # any value is allowed (an input, checked when a step uses it)
