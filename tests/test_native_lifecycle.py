@@ -473,3 +473,20 @@ def test_fuzzed_state_blobs_are_refused_or_give_a_run_that_never_shows_a_non_fin
     record_property("fuzzed_blobs", counts)
     assert counts["refused"] + counts["accepted"] >= 490
     assert counts["refused"] > counts["accepted"] > 0
+
+
+def test_both_faces_refuse_a_corrupted_or_older_state_with_the_reason(
+    open_face: Callable[[], Face], version: str
+) -> None:
+    face = open_face()
+    face.initialise(ALL_SOURCES)
+    face.run(STEPS)
+    blob, outputs = face.state(), face.outputs()
+    flipped = blob[:600] + bytes([blob[600] ^ 0x10]) + blob[601:]
+    older = sealed(blob[:16] + (3).to_bytes(4, "little") + blob[20:])
+    deserialize = "DeSerializeFMUstate" if version == "fmi2" else "DeserializeFMUState"
+    _refused(face, lambda: face.restore(flipped), f"{version}{deserialize}", "CRC-32")
+    _refused(face, lambda: face.restore(older), f"{version}{deserialize}", "version 3")
+    np.testing.assert_array_equal(face.outputs(), outputs)
+    face.restore(blob)  # the intact blob is taken back
+    np.testing.assert_array_equal(face.outputs(), outputs)
