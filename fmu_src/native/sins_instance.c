@@ -132,8 +132,7 @@ static void start_run(SinsInstance *inst)
 
 /* Before the run (no run, outputs stale), the outputs of t = 0 for the values set so far
  * (computed when read, as the Reference FMUs compute their dirty values): SINS_ERROR
- * (message) if they allow no run. */
-/* kept out of the getter, whose every call would otherwise pay for its message buffer */
+ * (message) if they allow no run. Not inlined: the getter would pay for its buffer. */
 #if defined(__GNUC__)
 __attribute__((noinline))
 #endif
@@ -141,11 +140,8 @@ static int current_outputs(SinsInstance *inst, unsigned vr)
 {
     char why[512];
     if (rejection(inst, why, sizeof why) != 0) {
-        snprintf(inst->message, sizeof inst->message,
-                 "%s cannot be computed in %s: %s", sins_variable_name(vr),
-                 inst->model.phase == SINS_PHASE_INITIALIZATION ? "initialization mode"
-                                                                : "this state",
-                 why);
+        snprintf(inst->message, sizeof inst->message, "%s cannot be computed in %s: %s",
+                 sins_variable_name(vr), PHASE_NAMES[inst->model.phase], why);
         return SINS_ERROR;
     }
     start_run(inst); /* a preview: has_run stays 0 until exitInitializationMode */
