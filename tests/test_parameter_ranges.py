@@ -37,7 +37,11 @@ def _run_extremes(fmu: Path) -> dict[str, int]:
     for name, value in CASES:
         spec = SPEC_BY_NAME[name]
         with Instance(fmu) as inst:
-            inst.initialise({name: value})
+            try:
+                inst.initialise({name: value})
+                init_failed = False
+            except Exception:  # the native FMUs: fmi2ExitInitializationMode returns fmi2Error
+                inst.failed = init_failed = True
             refused = [m for m in inst.messages() if "exitInitializationMode" in m]
             expected = check_parameter(spec, value)
             if expected is not None:
@@ -45,11 +49,12 @@ def _run_extremes(fmu: Path) -> dict[str, int]:
                 assert refused, f"{name} = {value!r} was not refused"
                 assert expected in refused[0], (name, value, refused)
                 assert f"{name} must be {spec.allowed}" in refused[0]
-                with pytest.raises(Exception):  # noqa: B017 - FMPy raises a bare Exception
-                    inst.step(STEPS[0])
+                if not init_failed:  # the Python FMU (no fmi2Error in pythonfmu): steps fail
+                    with pytest.raises(Exception):  # noqa: B017 - FMPy raises a bare Exception
+                        inst.step(STEPS[0])
                 counts["refused"] += 1
             else:
-                assert not refused, (name, value, refused)
+                assert not refused and not init_failed, (name, value, refused)
                 rows = inst.run(STEPS)
                 assert np.all(np.isfinite(rows)), (name, value, rows)
                 counts["ran"] += 1
