@@ -1,4 +1,4 @@
-"""The ``sinsfmu`` command line: build, simulate, budget, montecarlo, presets.
+"""The ``sinsfmu`` command line: build, simulate, budget, montecarlo, allan, presets.
 
 Heavy modules (FMPy, matplotlib, dask, xarray) are imported by the commands that use them.
 Errors a user can fix (a mistyped name or unit, a bad value) print ``error: ...`` on stderr
@@ -228,6 +228,66 @@ def _cmd_presets(args: argparse.Namespace) -> int:
     return 0
 
 
+def _cmd_allan(args: argparse.Namespace) -> int:
+    try:
+        _check_output(args.plot, "--plot", ".png")
+        if args.fit is None:
+            if args.save_preset is not None:
+                raise ValueError("--save-preset writes the fit of a log: give --fit LOG.csv")
+            params, inputs = _parameters(args)
+            if inputs:
+                raise ValueError(f"allan takes parameters only, not the inputs {', '.join(inputs)}")
+        elif args.preset or args.set:
+            raise ValueError("--fit LOG.csv fits the log's own figures: no --preset or --set")
+        else:
+            _check_output(args.save_preset, "--save-preset", ".json")
+    except (ValueError, KeyError) as exc:
+        return _error(exc)
+    if args.fit is not None:
+        return _allan_fit(args)
+    from .allan_table import theory_text
+
+    print(theory_text(params))
+    if args.plot:
+        from .plotting import plot_allan
+
+        preset = _preset_name(args)
+        plot_allan(
+            params, args.plot, f"Theoretical Allan deviation{f' ({preset})' if preset else ''}"
+        )
+        print(f"plot: {args.plot}")
+    return 0
+
+
+def _allan_fit(args: argparse.Namespace) -> int:
+    from .allan import fit_log, fit_preset, read_log
+    from .allan_table import fit_text
+
+    try:
+        import allantools  # noqa: F401
+    except ModuleNotFoundError:
+        return _error("allan --fit needs allantools: pip install 'sinsfmu[tool]'")
+    try:
+        log = read_log(args.fit)
+        fits = fit_log(log)
+    except ValueError as exc:
+        return _error(exc)
+    print(fit_text(fits, log))
+    fitted = fit_preset(fits, log, (args.save_preset or log.path).stem)
+    if args.save_preset:
+        from .presets import save_preset
+
+        save_preset(fitted, args.save_preset)
+        print(f"preset: {args.save_preset} (use it as --preset {args.save_preset})")
+    if args.plot:
+        from .plotting import plot_allan_fit
+
+        heading = f"Allan deviation of {log.path.name}: log vs fitted model"
+        plot_allan_fit(fits, args.plot, heading, f"Fit: {fitted.figures}")
+        print(f"plot: {args.plot}")
+    return 0
+
+
 def _add_model_options(parser: argparse.ArgumentParser) -> None:
     parser.add_argument(
         "--preset", action="append", default=None, help="IMU preset (see `sinsfmu presets`)"
@@ -310,6 +370,27 @@ def make_parser() -> argparse.ArgumentParser:
     mc.add_argument("--plot", type=Path, default=None, help="PNG: sample vs predicted sigma")
     mc.add_argument("--out", type=Path, default=None, help="NetCDF file (h5netcdf)")
     mc.set_defaults(handler=_cmd_montecarlo)
+
+    allan = commands.add_parser(
+        "allan",
+        help="the model's Allan deviation per sensor, or a fit of it to a static IMU log",
+        description="Without --fit: the theoretical Allan deviation of --preset/--set, its "
+        "read-off points (N at 1 s, bias-instability floor, K at 3 s). With --fit LOG.csv: "
+        "fit white noise, Gauss-Markov bias and random walk to a static log (CSV: time [s], "
+        "gyro.x gyro.y gyro.z [rad/s], accel.x accel.y accel.z [m/s^2], any subset; a header "
+        "may give a unit in brackets, e.g. 'gyro.x [deg/s]').",
+    )
+    _add_model_options(allan)
+    allan.add_argument("--fit", type=Path, default=None, metavar="LOG.csv", help="fit this log")
+    allan.add_argument(
+        "--save-preset",
+        type=Path,
+        default=None,
+        metavar="FILE.json",
+        help="with --fit: write the fitted figures as a preset file for --preset FILE.json",
+    )
+    allan.add_argument("--plot", type=Path, default=None, help="write a PNG log-log plot")
+    allan.set_defaults(handler=_cmd_allan)
 
     presets = commands.add_parser("presets", help="list the IMU presets and their sources")
     presets.set_defaults(handler=_cmd_presets)

@@ -191,3 +191,115 @@ def plot_sigma_comparison(
     """Write :func:`sigma_comparison_figure` to the PNG file ``path``."""
     plt, fig = sigma_comparison_figure(time, sample, predicted, params, heading, runs)
     return _finish(plt, fig, path)
+
+
+ALLAN_SHOWN_AS = {"gyro": "gyro.markov_bias_sigma", "accel": "accel.markov_bias_sigma"}
+"""The variable whose display unit (deg/h, µg) a sensor's Allan deviation is shown in."""
+ALLAN_TERMS = {
+    "white": ("white noise (ARW, VRW)", "tab:blue"),
+    "markov": ("Gauss-Markov bias", "tab:orange"),
+    "random_walk": ("random walk (RRW, accel RW)", "tab:green"),
+}
+AXIS_COLOURS = {"x": "tab:blue", "y": "tab:orange", "z": "tab:green"}
+
+
+def _allan_axes(sensors: list[str], heading: str, caption: str) -> tuple[Any, Any, list[Any]]:
+    plt = _pyplot()
+    fig, axes = plt.subplots(1, len(sensors), figsize=(6.5 * len(sensors), 5.8), squeeze=False)
+    for ax, sensor in zip(axes[0], sensors, strict=True):
+        unit = typeset_unit(unit_label(ALLAN_SHOWN_AS[sensor]))
+        ax.set_xscale("log")
+        ax.set_yscale("log")
+        ax.set_title("gyro" if sensor == "gyro" else "accelerometer", fontsize=10)
+        ax.set_xlabel("averaging time τ [s]")
+        ax.set_ylabel(f"Allan deviation [{unit}]")
+        ax.grid(True, which="both", alpha=0.3)
+    fig.suptitle(heading, fontsize=11)
+    fig.text(0.5, 0.01, caption, ha="center", va="bottom", fontsize=8)
+    return plt, fig, list(axes[0])
+
+
+def allan_figure(params: SinsParameters, heading: str = "") -> tuple[Any, Any]:
+    """(pyplot, figure): the model's theoretical Allan deviation per sensor, each source and
+    their total, with the read-off points (N at 1 s, K at 3 s, the floor) marked."""
+    from .allan import RANDOM_WALK_READ_OFF, WHITE_READ_OFF, SourceSet, read_off, source_avar
+
+    sensors = ["gyro", "accel"]
+    plt, fig, axes = _allan_axes(
+        sensors, heading or "Theoretical Allan deviation of the model", _caption(params)
+    )
+    tau = np.logspace(-2, 5, 400)
+    for ax, sensor in zip(axes, sensors, strict=True):
+        sources = SourceSet.of(params, sensor)
+        name = ALLAN_SHOWN_AS[sensor]
+        avar = source_avar(sources, tau)
+        for term, (label, colour) in ALLAN_TERMS.items():
+            if np.any(avar[term] > 0.0):
+                shown = to_display(name, np.sqrt(avar[term]))
+                ax.plot(tau, shown, color=colour, lw=1.0, ls="--", label=label)
+        ax.plot(tau, to_display(name, np.sqrt(avar["total"])), color="black", lw=1.6, label="total")
+        points = read_off(sources)
+        marks = [
+            (WHITE_READ_OFF, points.white, "o", "N: white line at τ = 1 s"),
+            (RANDOM_WALK_READ_OFF, points.random_walk, "s", "K: random-walk line at τ = 3 s"),
+            (points.floor_time, points.floor, "v", "floor (minimum)"),
+            (points.markov_peak_time, points.markov_peak, "D", "Gauss-Markov peak"),
+        ]
+        for t, value, marker, label in marks:
+            if value > 0.0:
+                ax.plot(t, to_display(name, value), marker, color="crimson", ms=6, label=label)
+    _legend(fig)
+    return plt, fig
+
+
+def plot_allan(params: SinsParameters, path: Path | str, heading: str = "") -> Path:
+    """Write :func:`allan_figure` of ``params`` to the PNG file ``path``."""
+    plt, fig = allan_figure(params, heading)
+    return _finish(plt, fig, path)
+
+
+def allan_fit_figure(fits: dict[str, Any], heading: str = "", caption: str = "") -> tuple[Any, Any]:
+    """(pyplot, figure): the Allan deviation of each log column with its 68 % chi-square
+    interval, and the fitted model per axis (dashed) and per sensor (black).
+
+    ``fits`` is :func:`sinsfmu.allan.fit_log`'s result (``'gyro.x'`` ... and ``'gyro'`` ...).
+    """
+    from .allan import AXES, SENSORS, source_avar
+
+    sensors = [s for s in SENSORS if s in fits]
+    wrapped = "\n".join(textwrap.wrap(caption, 150))
+    plt, fig, axes = _allan_axes(sensors, heading or "Allan deviation: log vs fit", wrapped)
+    for ax, sensor in zip(axes, sensors, strict=True):
+        name = ALLAN_SHOWN_AS[sensor]
+        for axis in AXES:
+            fit = fits.get(f"{sensor}.{axis}")
+            if fit is None:
+                continue
+            est, colour = fit.estimate, AXIS_COLOURS[axis]
+            lo, hi = est.adev_interval()
+            shown = to_display(name, est.adev)
+            bars = np.vstack([shown - to_display(name, lo), to_display(name, hi) - shown])
+            ax.errorbar(
+                est.tau, shown, yerr=bars, fmt="o", ms=3, color=colour, lw=0.8, capsize=2,
+                label=f"{axis} log (68 % interval)",
+            )  # fmt: skip
+            model = np.sqrt(source_avar(fit.sources, est.tau)["total"])
+            ax.plot(
+                est.tau, to_display(name, model), color=colour, lw=0.9, ls="--", label=f"{axis} fit"
+            )
+        pooled = fits[sensor]
+        tau = np.logspace(np.log10(pooled.estimate.tau[0]), np.log10(pooled.estimate.tau[-1]), 200)
+        total = np.sqrt(source_avar(pooled.sources, tau)["total"])
+        ax.plot(
+            tau, to_display(name, total), color="black", lw=1.6, label="sensor fit (axes pooled)"
+        )
+    _legend(fig)
+    return plt, fig
+
+
+def plot_allan_fit(
+    fits: dict[str, Any], path: Path | str, heading: str = "", caption: str = ""
+) -> Path:
+    """Write :func:`allan_fit_figure` to the PNG file ``path``."""
+    plt, fig = allan_fit_figure(fits, heading, caption)
+    return _finish(plt, fig, path)

@@ -3,11 +3,18 @@
 Each preset is a dict of FMU parameter names to values, applied on top of the defaults.
 Figures are 1-sigma as the source states them. Where a datasheet gives an in-run bias
 stability, it is used as the Gauss-Markov sigma with an assumed 100 s correlation time.
+
+A preset can also be a JSON file (:func:`save_preset`, :func:`load_preset`; ``sinsfmu allan
+--fit LOG.csv --save-preset FILE.json`` writes one): wherever a preset name is taken
+(``--preset``, :func:`sinsfmu.ssp.write_ssv`), a path to such a file is taken too.
 """
 
 from __future__ import annotations
 
-from dataclasses import dataclass, field
+import json
+import math
+from dataclasses import asdict, dataclass, field
+from pathlib import Path
 
 from .params import SinsParameters
 from .units import (
@@ -102,9 +109,56 @@ ADIS16003_NOISE = 110.0 * MICRO_G_PER_SQRT_HZ
 """ADIS16003 noise density 110 ug/sqrt(Hz) [m/s^1.5] (1.079e-3; the paper rounds 1.1e-3)."""
 
 
+PRESET_FILE_SUFFIX = ".json"
+
+
 def preset(name: str) -> Preset:
-    """The preset called ``name``; ``KeyError`` lists the known names."""
-    try:
+    """The preset called ``name``, or the preset file at the path ``name`` (``.json``).
+
+    ``KeyError`` lists the known names; a file that cannot be read raises ``ValueError``.
+    """
+    if name in PRESETS:
         return PRESETS[name]
-    except KeyError:
-        raise KeyError(f"unknown preset {name!r}; known: {', '.join(PRESETS)}") from None
+    if name.lower().endswith(PRESET_FILE_SUFFIX) or Path(name).is_file():
+        return load_preset(name)
+    raise KeyError(
+        f"unknown preset {name!r}; known: {', '.join(PRESETS)}, or a preset file "
+        f"(FILE{PRESET_FILE_SUFFIX})"
+    )
+
+
+def save_preset(p: Preset, path: Path | str) -> Path:
+    """Write ``p`` as a JSON preset file (``name``, ``title``, ``source``, ``figures``,
+    ``values`` by FMU parameter name in SI) that :func:`load_preset` reads back."""
+    target = Path(path)
+    target.write_text(json.dumps(asdict(p), indent=2) + "\n", encoding="utf-8")
+    return target
+
+
+def load_preset(path: Path | str) -> Preset:
+    """The preset in the JSON file ``path``; ``ValueError`` names the file and the bad entry
+    (unreadable file, missing key, unknown parameter, value not a finite number)."""
+    from .variables import BY_NAME
+
+    source = Path(path)
+    try:
+        data = json.loads(source.read_text(encoding="utf-8"))
+    except (OSError, UnicodeDecodeError, json.JSONDecodeError) as exc:
+        raise ValueError(f"preset file {source}: cannot read it: {exc}") from None
+    if not isinstance(data, dict) or not isinstance(data.get("values"), dict):
+        raise ValueError(f"preset file {source}: expected an object with a 'values' object")
+    values: dict[str, float] = {}
+    for key, value in data["values"].items():
+        variable = BY_NAME.get(key)
+        if variable is None or variable.causality != "parameter":
+            raise ValueError(f"preset file {source}: {key!r} is not a SinsErrors parameter")
+        if variable.type == "Boolean":
+            if not isinstance(value, bool):
+                raise ValueError(f"preset file {source}: {key} must be true or false")
+        elif isinstance(value, bool) or not isinstance(value, int | float):
+            raise ValueError(f"preset file {source}: {key} must be a number, got {value!r}")
+        elif not math.isfinite(value):
+            raise ValueError(f"preset file {source}: {key} must be finite, got {value!r}")
+        values[key] = value
+    text = {k: str(data.get(k, "")) for k in ("title", "source", "figures")}
+    return Preset(str(data.get("name") or source.stem), values=values, **text)

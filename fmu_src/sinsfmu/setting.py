@@ -8,6 +8,12 @@ variable's own SI unit and display units from the variable table. Integer parame
 whole numbers or their option names (``mode=earth_rate``, ``vertical_channel=aided``);
 ``noise_enabled`` takes true/false/1/0. Mistyped names and units raise ``ValueError``
 listing the close matches.
+
+Two datasheet figures per sensor are not FMU variables but set them
+(:data:`sinsfmu.allan.DERIVED_SETTINGS`): ``gyro.bias_instability=0.8deg/h`` sets
+``gyro.markov_bias_sigma`` so that the Gauss-Markov Allan-deviation peak is the flicker
+floor of that bias instability, and ``gyro.bias_instability_time=200s`` (the averaging time
+of the datasheet's Allan minimum) sets ``gyro.markov_bias_time``; likewise ``accel.``.
 """
 
 from __future__ import annotations
@@ -17,6 +23,7 @@ import math
 from collections.abc import Iterable
 from dataclasses import dataclass, field
 
+from .allan import DERIVED_SETTINGS, derived_parameters
 from .params import MODES, VERTICAL_CHANNELS, SinsParameters, validate
 from .units import known_units, normalise_unit, si_unit_of, split_quantity, unit_factor
 from .variables import BY_NAME, UNITS
@@ -108,7 +115,8 @@ def unknown_name_error(name: str) -> ValueError:
     variable = BY_NAME.get(name)
     if variable is not None:
         return ValueError(f"{name} is an {variable.causality}; --set takes parameters and inputs")
-    close = difflib.get_close_matches(name, settable_names(), n=5, cutoff=0.6)
+    names = settable_names() + list(DERIVED_SETTINGS)
+    close = difflib.get_close_matches(name, names, n=5, cutoff=0.6)
     hint = f"; did you mean {', '.join(close)}?" if close else ""
     return ValueError(f"unknown variable {name!r}{hint}")
 
@@ -119,6 +127,12 @@ def parse_setting(item: str) -> tuple[str, Value]:
     name = name.strip()
     if not sep or not name or not text.strip():
         raise ValueError(f"--set expects NAME=VALUE, got {item!r}")
+    if name in DERIVED_SETTINGS:  # a datasheet figure, in the unit of the parameter it sets
+        target = DERIVED_SETTINGS[name]
+        try:
+            return name, quantity_to_si(target, text)
+        except ValueError as exc:
+            raise ValueError(f"{name}: {str(exc).removeprefix(f'{target}: ')}") from None
     variable = BY_NAME.get(name)
     if variable is None or variable.causality not in ("parameter", "input"):
         raise unknown_name_error(name)
@@ -140,12 +154,16 @@ class Settings:
 def parse_settings(items: Iterable[str]) -> Settings:
     """Every ``NAME=VALUE`` of ``items``; a later value of one name replaces the earlier."""
     settings = Settings()
+    derived: dict[str, float] = {}
     for item in items:
         name, value = parse_setting(item)
-        if BY_NAME[name].causality == "input":
+        if name in DERIVED_SETTINGS:
+            derived[name] = float(value)
+        elif BY_NAME[name].causality == "input":
             settings.inputs[name] = float(value)
         else:
             settings.parameters[name] = value
+    settings.parameters.update(derived_parameters(derived, settings.parameters))
     return settings
 
 
