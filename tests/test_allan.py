@@ -285,9 +285,11 @@ def test_read_log_errors_say_what_is_wrong(tmp_path: Path, text: str, message: s
         allan.read_log(path)
 
 
-def test_preset_file_round_trips_and_is_refused_when_bad(tmp_path: Path) -> None:
+def test_preset_file_round_trips_and_is_refused_when_bad(
+    tmp_path: Path, fits: list[allan.NoiseFit]
+) -> None:
     fitted = allan.fit_preset(
-        {"gyro": fit_of_seed(0)},
+        {"gyro": fits[0]},
         allan.ImuLog(tmp_path / "x.csv", RATE, {"gyro.x": np.zeros(2)}),
         "x",
     )
@@ -315,7 +317,7 @@ def test_allan_fit_command_writes_a_preset_that_both_routes_accept(
     log_path, saved, png = tmp_path / "static.csv", tmp_path / "imu.json", tmp_path / "fit.png"
     gyro = SourceSet(0.3 * DEG_PER_SQRT_H, 10.0 * DEG_PER_H, 30.0, 0.0)
     accel = SourceSet(white=1e-3)
-    write_log(log_path, 1200.0, {"gyro.x": gyro, "gyro.y": gyro, "accel.z": accel})
+    write_log(log_path, 600.0, {"gyro.x": gyro, "gyro.y": gyro, "accel.z": accel})
     args = ["allan", "--fit", str(log_path), "--save-preset", str(saved), "--plot", str(png)]
     assert cli.main(args) == 0
     out = capsys.readouterr().out
@@ -365,9 +367,11 @@ def test_allan_theory_command_prints_the_read_off_points(
         (["--fit", "log.csv", "--preset", "tactical"], "no --preset or --set"),
         (["--save-preset", "p.json"], "--save-preset writes the fit of a log"),
         (["--fit", "missing.csv"], "log file missing.csv does not exist"),
-        (["--set", "gyro.bias.x=1"], "not the inputs")
-        if False
-        else (["--set", "gyro.bias_input.x=1"], "not the inputs"),
+        (["--set", "gyro.bias_input.x=1"], "not the inputs"),
+        (
+            ["--set", "gyro.bias_instability=1deg/h", "--set", "gyro.markov_bias_sigma=1"],
+            "not both",
+        ),
         (["--plot", "theory.svg"], "must end in .png"),
     ],
 )

@@ -362,6 +362,17 @@ class Figure:
     def detected(self) -> bool:
         return self.value > 0.0
 
+    def text(self, name: str) -> str:
+        """In the display unit of the FMU variable ``name``: ``'0.1 ± 0.0012 deg/h0.5'``, or
+        ``'not detected (1-sigma bound 3.3 deg/h1.5)'``."""
+        from .display import format_value
+
+        value = format_value(name, self.value, digits=4).split(" ")[0]
+        number, _, unit = format_value(name, self.sigma, digits=2).partition(" ")
+        if not self.detected:
+            return f"not detected (1-sigma bound {number} {unit})".replace(" )", ")")
+        return f"{value} ± {number} {unit}".rstrip()
+
 
 @dataclass(frozen=True)
 class NoiseFit:
@@ -396,10 +407,11 @@ def _design(tau: np.ndarray, markov_time: float) -> np.ndarray:
 
 
 def _nonnegative_lsq(a: np.ndarray, y: np.ndarray, w: np.ndarray) -> tuple[np.ndarray, float]:
-    """min sum w (a c - y)**2 over c >= 0, exactly: the best sign-feasible subset solution."""
+    """min sum w (a c - y)**2 over c >= 0, exactly: the best sign-feasible subset solution
+    (the problem is convex, so a feasible solution with every column is the answer)."""
     sw = np.sqrt(w)
     best, best_chi2 = np.zeros(a.shape[1]), float(np.sum(w * y**2))
-    for size in range(1, a.shape[1] + 1):
+    for size in range(a.shape[1], 0, -1):
         for subset in itertools.combinations(range(a.shape[1]), size):
             cols = list(subset)
             coef, *_ = np.linalg.lstsq(a[:, cols] * sw[:, None], y * sw, rcond=None)
@@ -408,6 +420,8 @@ def _nonnegative_lsq(a: np.ndarray, y: np.ndarray, w: np.ndarray) -> tuple[np.nd
             c = np.zeros(a.shape[1])
             c[cols] = coef
             chi2 = float(np.sum(w * (a @ c - y) ** 2))
+            if size == a.shape[1]:
+                return c, chi2
             if chi2 < best_chi2:
                 best, best_chi2 = c, chi2
     return best, best_chi2
@@ -436,7 +450,7 @@ def fit_avar(estimate: AvarEstimate, reweight: int = 3) -> NoiseFit:
         grid = np.linspace(log_lo, log_hi, 49)
         k = int(np.argmin([chi2_at(g) for g in grid]))
         a, b = grid[max(k - 1, 0)], grid[min(k + 1, len(grid) - 1)]
-        log_tc = _golden_max(lambda g: -chi2_at(g), a, b, tol=1e-6)
+        log_tc = _golden_max(lambda g: -chi2_at(g), a, b, tol=1e-4)
         coef, chi2 = _nonnegative_lsq(_design(tau, math.exp(log_tc)), y, w)
         model = _design(tau, math.exp(log_tc)) @ coef
         model = np.where(model > 0.0, model, y)
@@ -610,7 +624,6 @@ def fitted_values(fits: Mapping[str, NoiseFit]) -> dict[str, float]:
 
 def fit_preset(fits: Mapping[str, NoiseFit], log: ImuLog, name: str) -> Preset:
     """A preset of the fitted values, its figures quoting the uncertainties."""
-    from .display import format_value
     from .presets import Preset
 
     figures = []
@@ -622,9 +635,7 @@ def fit_preset(fits: Mapping[str, NoiseFit], log: ImuLog, name: str) -> Preset:
             figure: Figure = getattr(fit, key)
             if key == "markov_time" and not fit.markov_sigma.detected:
                 continue
-            value = format_value(names[key], figure.value, digits=4)
-            sigma = format_value(names[key], figure.sigma, digits=2).split(" ")[0]
-            figures.append(f"{names[key]} {value} ± {sigma}")
+            figures.append(f"{names[key]} {figure.text(names[key])}")
     return Preset(
         name,
         f"Fitted to {log.path.name} by sinsfmu allan",

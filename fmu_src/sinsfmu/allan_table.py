@@ -13,7 +13,6 @@ from .allan import (
     RANDOM_WALK_READ_OFF,
     SENSORS,
     WHITE_READ_OFF,
-    Figure,
     ImuLog,
     NoiseFit,
     SourceSet,
@@ -88,15 +87,6 @@ def theory_text(params: SinsParameters) -> str:
     return "\n".join(lines)
 
 
-def _figure(name: str, figure: Figure) -> str:
-    """``'0.1 ± 0.002 deg/h0.5'`` or ``'not detected (< x deg/h0.5)'``."""
-    value = format_value(name, figure.value, digits=4)
-    number, _, unit = format_value(name, figure.sigma, digits=2).partition(" ")
-    if not figure.detected:
-        return f"not detected (1-sigma bound {number} {unit})".rstrip()
-    return f"{value.split(' ')[0]} ± {number} {unit}".rstrip()
-
-
 def fit_text(fits: Mapping[str, NoiseFit], log: ImuLog) -> str:
     """The fitted figures of every series of ``fits`` (:func:`sinsfmu.allan.fit_log`)."""
     lines = [
@@ -112,12 +102,12 @@ def fit_text(fits: Mapping[str, NoiseFit], log: ImuLog) -> str:
             f"{key} (chi2/dof {fit.chi2 / fit.dof:.2f}, {len(fit.estimate.tau)} averaging "
             f"times {fit.estimate.tau[0]:g}..{fit.estimate.tau[-1]:g} s{pooled})"
         )
-        rows = [(labels["white"], _figure(names["white"], fit.white))]
-        rows.append(("bias instability B", _figure(RATE_OF[sensor], fit.bias_instability)))
+        rows = [(labels["white"], fit.white.text(names["white"]))]
+        rows.append(("bias instability B", fit.bias_instability.text(RATE_OF[sensor])))
         if fit.markov_sigma.detected:
-            rows.append(("  Gauss-Markov sigma", _figure(names["markov_sigma"], fit.markov_sigma)))
-            rows.append(("  Gauss-Markov tau", _figure(names["markov_time"], fit.markov_time)))
-        rows.append((labels["random_walk"], _figure(names["random_walk"], fit.random_walk)))
+            rows.append(("  Gauss-Markov sigma", fit.markov_sigma.text(names["markov_sigma"])))
+            rows.append(("  Gauss-Markov tau", fit.markov_time.text(names["markov_time"])))
+        rows.append((labels["random_walk"], fit.random_walk.text(names["random_walk"])))
         width = max(len(r[0]) for r in rows)
         lines.extend(f"  {name:<{width}}  {value}" for name, value in rows)
     lines.append(

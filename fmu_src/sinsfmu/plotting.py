@@ -219,6 +219,15 @@ def _allan_axes(sensors: list[str], heading: str, caption: str) -> tuple[Any, An
     return plt, fig, list(axes[0])
 
 
+def _finish_captioned(plt: Any, fig: Any, path: Path | str) -> Path:
+    """:func:`_finish` with room for a caption of several lines under the x labels."""
+    lines = max(len(t.get_text().splitlines()) for t in fig.texts) if fig.texts else 0
+    fig.tight_layout(rect=(0.0, 0.02 + 0.03 * lines, 1.0, 0.91))
+    fig.savefig(path, dpi=100, format="png")
+    plt.close(fig)
+    return Path(path)
+
+
 def allan_figure(params: SinsParameters, heading: str = "") -> tuple[Any, Any]:
     """(pyplot, figure): the model's theoretical Allan deviation per sensor, each source and
     their total, with the read-off points (N at 1 s, K at 3 s, the floor) marked."""
@@ -255,7 +264,7 @@ def allan_figure(params: SinsParameters, heading: str = "") -> tuple[Any, Any]:
 def plot_allan(params: SinsParameters, path: Path | str, heading: str = "") -> Path:
     """Write :func:`allan_figure` of ``params`` to the PNG file ``path``."""
     plt, fig = allan_figure(params, heading)
-    return _finish(plt, fig, path)
+    return _finish_captioned(plt, fig, path)
 
 
 def allan_fit_figure(fits: dict[str, Any], heading: str = "", caption: str = "") -> tuple[Any, Any]:
@@ -267,7 +276,7 @@ def allan_fit_figure(fits: dict[str, Any], heading: str = "", caption: str = "")
     from .allan import AXES, SENSORS, source_avar
 
     sensors = [s for s in SENSORS if s in fits]
-    wrapped = "\n".join(textwrap.wrap(caption, 150))
+    wrapped = "\n".join(textwrap.wrap(typeset_unit(caption), 140))
     plt, fig, axes = _allan_axes(sensors, heading or "Allan deviation: log vs fit", wrapped)
     for ax, sensor in zip(axes, sensors, strict=True):
         name = ALLAN_SHOWN_AS[sensor]
@@ -302,4 +311,4 @@ def plot_allan_fit(
 ) -> Path:
     """Write :func:`allan_fit_figure` to the PNG file ``path``."""
     plt, fig = allan_fit_figure(fits, heading, caption)
-    return _finish(plt, fig, path)
+    return _finish_captioned(plt, fig, path)
