@@ -253,7 +253,7 @@ def test_read_log_converts_units_and_lists_ignored_columns(tmp_path: Path) -> No
     path = tmp_path / "log.csv"
     t = np.arange(100) / 50.0
     rows = np.column_stack([t * 1000.0, np.full(100, 2.0), np.full(100, 1.0), np.zeros(100)])
-    header = "time [ms],gyro.x [deg/h],accel.z [mg],counter"
+    header = "time [ms],gyro.x [deg/h],accel.z [mg],counter [1/min]"
     with pytest.raises(ValueError, match=r"column 'time \[ms\]'"):  # ms is not a known unit
         np.savetxt(path, rows, delimiter=",", header=header, comments="")
         allan.read_log(path)
@@ -265,6 +265,8 @@ def test_read_log_converts_units_and_lists_ignored_columns(tmp_path: Path) -> No
     assert log.columns["accel.z"][0] == pytest.approx(9.80665e-3)
     assert log.ignored == ("counter",)
     assert log.sensors() == ["gyro", "accel"]
+    with pytest.raises(ValueError, match="column gyro.x: the series has no Allan variance"):
+        allan.fit_log(log)  # a constant column
 
 
 @pytest.mark.parametrize(

@@ -320,6 +320,8 @@ def estimate_avar(series: np.ndarray, rate: float, tau: np.ndarray | None = None
         raise ValueError(f"an Allan estimate needs a series of >= 16 samples, got {data.shape}")
     taus = octave_taus(data.size, rate) if tau is None else np.asarray(tau, dtype=float)
     t, adev, _, _ = allantools.oadev(data, rate=rate, data_type="freq", taus=taus)
+    if len(t) == 0 or not np.all(np.asarray(adev) > 0.0):
+        raise ValueError("the series has no Allan variance to fit (constant, or too short)")
     estimate = AvarEstimate(np.asarray(t), np.asarray(adev) ** 2, np.ones(len(t)), data.size, rate)
     return with_edf(estimate, np.zeros(len(t), dtype=int))
 
@@ -532,7 +534,7 @@ def _column_factor(path: Path, header: str) -> tuple[str, float]:
 
     name, _, rest = header.strip().partition("[")
     name = name.strip()
-    if not rest:
+    if not rest or name not in LOG_COLUMNS:  # other columns are ignored, units and all
         return name, 1.0
     unit = rest.rstrip().removesuffix("]").strip()
     expected = "s" if name == "time" else SI_UNITS.get(name.split(".")[0], "")
@@ -597,7 +599,10 @@ def fit_log(log: ImuLog) -> dict[str, NoiseFit]:
         for axis in AXES:
             name = f"{sensor}.{axis}"
             if name in log.columns:
-                fit = fit_avar(estimate_avar(log.columns[name], log.rate))
+                try:
+                    fit = fit_avar(estimate_avar(log.columns[name], log.rate))
+                except ValueError as exc:
+                    raise ValueError(f"{log.path}: column {name}: {exc}") from None
                 fits[name] = fit
                 estimates.append(fit.estimate)
         if len(estimates) > 1:
