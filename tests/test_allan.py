@@ -8,6 +8,7 @@ from __future__ import annotations
 import json
 import math
 import xml.etree.ElementTree as ET
+from collections.abc import Callable
 from pathlib import Path
 
 import numpy as np
@@ -49,12 +50,10 @@ def simulate(rng: np.random.Generator, samples: int, sources: SourceSet) -> np.n
 
 
 # -- the closed forms -----------------------------------------------------------------------
-def avar_by_integral(tau: float, covariance: object) -> float:
+def avar_by_integral(tau: float, r: Callable[[float], float]) -> float:
     """AVAR(T) = (1/T**2) int_{-T}^{T} (T - |u|) (R(u) - (R(u + T) + R(u - T)) / 2) du."""
-    assert callable(covariance)
 
     def integrand(u: float) -> float:
-        r = covariance
         return (tau - abs(u)) * (r(u) - 0.5 * (r(u + tau) + r(u - tau)))
 
     value, _ = integrate.quad(integrand, -tau, tau, points=[0.0], limit=200, epsabs=0.0)

@@ -56,7 +56,7 @@ from __future__ import annotations
 import csv
 import itertools
 import math
-from collections.abc import Mapping, Sequence
+from collections.abc import Callable, Mapping, Sequence
 from dataclasses import dataclass, field
 from pathlib import Path
 from typing import TYPE_CHECKING
@@ -119,9 +119,8 @@ def gm_avar_unit(x: np.ndarray | float) -> np.ndarray:
     return np.where(small, series, closed)
 
 
-def _golden_max(f: object, lo: float, hi: float, tol: float = 1e-12) -> float:
+def _golden_max(f: Callable[[float], float], lo: float, hi: float, tol: float = 1e-12) -> float:
     """Argument of the maximum of the unimodal ``f`` on [lo, hi]."""
-    assert callable(f)
     ratio = (math.sqrt(5.0) - 1.0) / 2.0
     a, b = lo, hi
     c, d = b - ratio * (b - a), a + ratio * (b - a)
