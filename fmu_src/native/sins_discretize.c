@@ -6,6 +6,7 @@
 #include <string.h>
 
 #include "sins_expm.h"
+#include "sins_linalg.h"
 
 int sins_psd_sqrt(int n, const double *q, double *s, double pivot_tolerance)
 {
@@ -112,8 +113,10 @@ int sins_discretise(const SinsSystem *sys, double h, SinsDiscretisation *out)
     return sins_discretise_model(sys->n, sys->F, sys->B, sys->Qc, h, out);
 }
 
-int sins_discretise_model(int n, const double *F, const double *B, const double *Qc, double h,
-                          SinsDiscretisation *out)
+/* One exact step of hs [s]: phi, gamma from expm([[F B] [0 0]] hs), qd = Phi M12 (Van
+ * Loan, Qc scaled to O(1)); not yet symmetrised. 0, or -1 out of memory. */
+static int exact_step(int n, const double *F, const double *B, const double *Qc, double hs,
+                      double *phi, double *gamma, double *qd)
 {
     const int m = SINS_N_INPUTS, na = n + SINS_N_INPUTS, nv = 2 * n;
     double *aug = calloc((size_t)(na * na), sizeof *aug);
@@ -125,13 +128,12 @@ int sins_discretise_model(int n, const double *F, const double *B, const double 
     if (aug == NULL || exp_aug == NULL || vl == NULL || exp_vl == NULL) {
         goto done;
     }
-    out->step = h;
     for (i = 0; i < n; ++i) {
         for (j = 0; j < n; ++j) {
-            aug[i * na + j] = F[i * n + j] * h;
+            aug[i * na + j] = F[i * n + j] * hs;
         }
         for (k = 0; k < m; ++k) {
-            aug[i * na + n + k] = B[i * m + k] * h;
+            aug[i * na + n + k] = B[i * m + k] * hs;
         }
     }
     if (sins_expm((size_t)na, aug, exp_aug) != 0) {
@@ -139,10 +141,10 @@ int sins_discretise_model(int n, const double *F, const double *B, const double 
     }
     for (i = 0; i < n; ++i) {
         for (j = 0; j < n; ++j) {
-            out->phi[i * n + j] = exp_aug[i * na + j];
+            phi[i * n + j] = exp_aug[i * na + j];
         }
         for (k = 0; k < m; ++k) {
-            out->gamma[i * m + k] = exp_aug[i * na + n + k];
+            gamma[i * m + k] = exp_aug[i * na + n + k];
         }
     }
     for (i = 0; i < n * n; ++i) {
@@ -150,49 +152,28 @@ int sins_discretise_model(int n, const double *F, const double *B, const double 
             qc_scale = fabs(Qc[i]);
         }
     }
+    memset(qd, 0, (size_t)(n * n) * sizeof *qd);
     if (qc_scale > 0.0) {
         for (i = 0; i < n; ++i) {
             for (j = 0; j < n; ++j) {
-                vl[i * nv + j] = -F[i * n + j] * h;
-                vl[i * nv + n + j] = (Qc[i * n + j] / qc_scale) * h;
-                vl[(n + i) * nv + n + j] = F[j * n + i] * h;
+                vl[i * nv + j] = -F[i * n + j] * hs;
+                vl[i * nv + n + j] = (Qc[i * n + j] / qc_scale) * hs;
+                vl[(n + i) * nv + n + j] = F[j * n + i] * hs;
             }
         }
         if (sins_expm((size_t)nv, vl, exp_vl) != 0) {
             goto done;
         }
-        /* qd = (Phi @ M12) * qc_scale, then symmetrised */
-        for (i = 0; i < n; ++i) {
+        for (i = 0; i < n; ++i) { /* qd = (Phi @ M12) * qc_scale */
             for (j = 0; j < n; ++j) {
                 double sum = 0.0;
                 for (k = 0; k < n; ++k) {
-                    sum += out->phi[i * n + k] * exp_vl[k * nv + n + j];
+                    sum += phi[i * n + k] * exp_vl[k * nv + n + j];
                 }
-                out->qd[i * n + j] = sum * qc_scale;
+                qd[i * n + j] = sum * qc_scale;
             }
         }
-        for (i = 0; i < n; ++i) {
-            for (j = 0; j < i; ++j) {
-                const double avg = 0.5 * (out->qd[i * n + j] + out->qd[j * n + i]);
-                out->qd[i * n + j] = avg;
-                out->qd[j * n + i] = avg;
-            }
-        }
-        for (i = 0; i < n; ++i) { /* a state with no variance has no covariance (PSD) */
-            if (out->qd[i * n + i] == 0.0) {
-                for (j = 0; j < n; ++j) {
-                    out->qd[i * n + j] = 0.0;
-                    out->qd[j * n + i] = 0.0;
-                }
-            }
-        }
-    } else {
-        memset(out->qd, 0, (size_t)(n * n) * sizeof *out->qd);
     }
-    if (sins_psd_sqrt(n, out->qd, out->sqrt_qd, SINS_PIVOT_TOLERANCE) != 0) {
-        goto done;
-    }
-    pack_rows(n, out);
     rc = 0;
 done:
     free(aug);
@@ -200,4 +181,97 @@ done:
     free(vl);
     free(exp_vl);
     return rc;
+}
+
+int sins_doublings(int n, const double *F, double h)
+{
+    double rate = 0.0, excess;
+    int i, k = 0;
+    for (i = 0; i < n; ++i) {
+        rate = -F[i * n + i] > rate ? -F[i * n + i] : rate;
+    }
+    excess = h * rate / SINS_MAX_DECAY_PER_STEP;
+    while (excess > 1.0 && k < 60) { /* ceil(log2(excess)), exactly as discretize.doublings */
+        excess /= 2.0;
+        ++k;
+    }
+    return k;
+}
+
+/* Double a step k times: Qd = Phi Qd Phi^T + Qd, Gamma = Phi Gamma + Gamma, Phi = Phi^2
+ * (in that order and association, as discretize.discretise). 0, or -1 out of memory. */
+static int double_step(int n, int k, double *phi, double *gamma, double *qd)
+{
+    const int m = SINS_N_INPUTS;
+    double *t1 = malloc((size_t)(n * n) * sizeof *t1);
+    double *t2 = malloc((size_t)(n * n) * sizeof *t2);
+    double *g = malloc((size_t)(n * m) * sizeof *g);
+    int r, i, j, q;
+    if (t1 == NULL || t2 == NULL || g == NULL) {
+        free(t1);
+        free(t2);
+        free(g);
+        return -1;
+    }
+    for (r = 0; r < k; ++r) {
+        sins_matmul((size_t)n, phi, qd, t1); /* t1 = Phi Qd */
+        for (i = 0; i < n; ++i) {           /* qd = t1 Phi^T + qd */
+            for (j = 0; j < n; ++j) {
+                double sum = 0.0;
+                for (q = 0; q < n; ++q) {
+                    sum += t1[i * n + q] * phi[j * n + q];
+                }
+                t2[i * n + j] = sum + qd[i * n + j];
+            }
+        }
+        memcpy(qd, t2, (size_t)(n * n) * sizeof *qd);
+        for (i = 0; i < n; ++i) { /* gamma = Phi gamma + gamma */
+            for (j = 0; j < m; ++j) {
+                double sum = 0.0;
+                for (q = 0; q < n; ++q) {
+                    sum += phi[i * n + q] * gamma[q * m + j];
+                }
+                g[i * m + j] = sum + gamma[i * m + j];
+            }
+        }
+        memcpy(gamma, g, (size_t)(n * m) * sizeof *gamma);
+        sins_matmul((size_t)n, phi, phi, t1); /* phi = phi^2 */
+        memcpy(phi, t1, (size_t)(n * n) * sizeof *phi);
+    }
+    free(t1);
+    free(t2);
+    free(g);
+    return 0;
+}
+
+int sins_discretise_model(int n, const double *F, const double *B, const double *Qc, double h,
+                          SinsDiscretisation *out)
+{
+    const int k = sins_doublings(n, F, h);
+    int i, j;
+    out->step = h;
+    if (exact_step(n, F, B, Qc, ldexp(h, -k), out->phi, out->gamma, out->qd) != 0 ||
+        double_step(n, k, out->phi, out->gamma, out->qd) != 0) {
+        return -1;
+    }
+    for (i = 0; i < n; ++i) {
+        for (j = 0; j < i; ++j) {
+            const double avg = 0.5 * (out->qd[i * n + j] + out->qd[j * n + i]);
+            out->qd[i * n + j] = avg;
+            out->qd[j * n + i] = avg;
+        }
+    }
+    for (i = 0; i < n; ++i) { /* a state with no variance has no covariance (PSD) */
+        if (out->qd[i * n + i] == 0.0) {
+            for (j = 0; j < n; ++j) {
+                out->qd[i * n + j] = 0.0;
+                out->qd[j * n + i] = 0.0;
+            }
+        }
+    }
+    if (sins_psd_sqrt(n, out->qd, out->sqrt_qd, SINS_PIVOT_TOLERANCE) != 0) {
+        return -1;
+    }
+    pack_rows(n, out);
+    return 0;
 }

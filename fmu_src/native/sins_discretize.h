@@ -13,6 +13,8 @@
 
 /* Relative Cholesky pivot below which a direction of Qd is treated as noise-free. */
 #define SINS_PIVOT_TOLERANCE 1e-12
+/* Largest h / tau discretised in one exponential (discretize.MAX_DECAY_PER_STEP). */
+#define SINS_MAX_DECAY_PER_STEP 1.0
 
 /* The discrete model of one step size, for n states; its arrays come from an arena
  * (sins_discretisation_layout). */
@@ -39,6 +41,12 @@ void sins_discretisation_layout(SinsDiscretisation *d, int n, SinsArena *arena);
  * pivot <= tolerance leaves its column zero; no jitter (discretize.psd_sqrt). Returns 0,
  * or -1 out of memory. */
 int sins_psd_sqrt(int n, const double *q, double *s, double pivot_tolerance);
+
+/* k: a step of h [s] is one exact step of h / 2^k doubled k times, so that no exponential
+ * spans more than SINS_MAX_DECAY_PER_STEP time constants of F's fastest decay (Van Loan's
+ * expm(-F h) grows as exp(h / tau) and Qd = Phi M12 loses it to rounding otherwise);
+ * discretize.doublings. */
+int sins_doublings(int n, const double *F, double h);
 
 /* Discretise dz/dt = F z + B u + G w (F, Qc = G G^T n x n, B n x SINS_N_INPUTS, row-major)
  * for the step h [s] (finite, > 0) into out (laid out for n). Returns 0, or -1 on failure

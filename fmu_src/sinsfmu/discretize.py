@@ -73,11 +73,29 @@ def psd_sqrt(q: np.ndarray, pivot_tolerance: float = PIVOT_TOLERANCE) -> np.ndar
     return lower * scale[:, None]
 
 
-def discretise(system: LinearSystem, step: float) -> Discretisation:
-    """Exact discretisation of ``system`` for the step ``step`` [s] (> 0, finite)."""
-    h = float(step)
-    if not (math.isfinite(h) and h > 0.0):
-        raise ValueError(f"communication step size must be finite and > 0 s, got {step!r}")
+MAX_DECAY_PER_STEP = 1.0
+"""Largest ``h / tau`` discretised in one exponential; longer steps are reached by doubling."""
+
+
+def doublings(f: np.ndarray, h: float) -> int:
+    """How many times a step of ``h / 2**k`` [s] is doubled to make the step ``h`` [s].
+
+    Van Loan's exponential holds ``expm(-F h)``, which grows like ``exp(h / tau)`` for a
+    state decaying with time constant tau; ``Qd = Phi M12`` then cancels that growth in
+    rounding (measured: tau = 1 s, h = 60 s gave negative variances). So the exponentials
+    are taken at ``h / 2**k`` with ``h / (2**k tau) <= MAX_DECAY_PER_STEP`` for the fastest
+    decay of F (its most negative diagonal entry), and doubled back exactly.
+    """
+    rate = float(np.max(-np.diag(f), initial=0.0))
+    excess, k = h * rate / MAX_DECAY_PER_STEP, 0
+    while excess > 1.0 and k < 60:  # ceil(log2(excess)) without log2's rounding, as in C
+        excess /= 2.0
+        k += 1
+    return k
+
+
+def _exact_step(system: LinearSystem, h: float) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+    """(Phi, Gamma, Qd) of one step of ``h`` [s] from two exponentials."""
     n = system.n_states
     m = system.B.shape[1]
     augmented = np.zeros((n + m, n + m))
@@ -86,25 +104,41 @@ def discretise(system: LinearSystem, step: float) -> Discretisation:
     exp_aug = expm(augmented)
     phi = exp_aug[:n, :n].copy()
     gamma = exp_aug[:n, n:].copy()
-
     qc = system.noise_intensity
     qc_scale = float(np.max(np.abs(qc))) if qc.size else 0.0
-    if qc_scale > 0.0:
-        # Van Loan is linear in Qc: exponentiate with Qc scaled to O(1) so its block is
-        # not lost in rounding next to F's, then scale back.
-        van_loan = np.zeros((2 * n, 2 * n))
-        van_loan[:n, :n] = -system.F * h
-        van_loan[:n, n:] = (qc / qc_scale) * h
-        van_loan[n:, n:] = system.F.T * h
-        exp_vl = expm(van_loan)
-        qd = phi @ exp_vl[:n, n:] * qc_scale
-        qd = 0.5 * (qd + qd.T)
-        # a state with no variance has no covariance (Qd is PSD): exactly, not ~1e-20
-        free = np.diag(qd) == 0.0
-        qd[free, :] = 0.0
-        qd[:, free] = 0.0
-    else:
-        qd = np.zeros((n, n))
+    if qc_scale == 0.0:
+        return phi, gamma, np.zeros((n, n))
+    # Van Loan is linear in Qc: exponentiate with Qc scaled to O(1) so its block is not lost
+    # in rounding next to F's, then scale back.
+    van_loan = np.zeros((2 * n, 2 * n))
+    van_loan[:n, :n] = -system.F * h
+    van_loan[:n, n:] = (qc / qc_scale) * h
+    van_loan[n:, n:] = system.F.T * h
+    exp_vl = expm(van_loan)
+    return phi, gamma, phi @ exp_vl[:n, n:] * qc_scale
+
+
+def discretise(system: LinearSystem, step: float) -> Discretisation:
+    """Exact discretisation of ``system`` for the step ``step`` [s] (> 0, finite).
+
+    Long steps (beyond the fastest decay's time constant) are one exact step of
+    ``step / 2**k``, doubled k times: ``Phi(2h) = Phi^2``, ``Gamma(2h) = Phi Gamma + Gamma``,
+    ``Qd(2h) = Phi Qd Phi^T + Qd`` (:func:`doublings`).
+    """
+    h = float(step)
+    if not (math.isfinite(h) and h > 0.0):
+        raise ValueError(f"communication step size must be finite and > 0 s, got {step!r}")
+    k = doublings(system.F, h)
+    phi, gamma, qd = _exact_step(system, h / 2.0**k)
+    for _ in range(k):
+        qd = phi @ qd @ phi.T + qd
+        gamma = phi @ gamma + gamma
+        phi = phi @ phi
+    qd = 0.5 * (qd + qd.T)
+    # a state with no variance has no covariance (Qd is PSD): exactly, not ~1e-20
+    free = np.diag(qd) == 0.0
+    qd[free, :] = 0.0
+    qd[:, free] = 0.0
     return Discretisation(step=h, phi=phi, gamma=gamma, qd=qd, sqrt_qd=psd_sqrt(qd))
 
 

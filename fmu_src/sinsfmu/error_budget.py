@@ -4,8 +4,8 @@ The model is linear and its random sources are independent, so the covariance P(
 the whole model is the sum of the covariances of runs with one source on at a time; each
 source's row is the 1-sigma of such a run, and the rows add in quadrature to the total,
 which is the FMU's ``sigma.*``. Each P(t) is the exact discretisation over [0, t]
-(``P(t) = Phi(t) P0 Phi(t)^T + Qd(t)``, :mod:`sinsfmu.discretize`, reached by doubling
-for long t), so no step size enters.
+(``P(t) = Phi(t) P0 Phi(t)^T + Qd(t)``, :mod:`sinsfmu.discretize`, which reaches long
+spans by doubling), so no step size enters.
 The deterministic errors (known biases, initial errors) are the mean of the error; they
 are not in the 1-sigma total.
 
@@ -14,14 +14,13 @@ Units: attitude phi [rad], velocity [m/s], position [m], per north, east, down a
 
 from __future__ import annotations
 
-import math
 from dataclasses import dataclass
 
 import numpy as np
 
 from .discretize import discretise
 from .horizontal import HorizontalAccuracy, horizontal_accuracy
-from .model import LinearSystem, build_system
+from .model import build_system
 from .params import SinsParameters, validate
 
 SOURCES: dict[str, str] = {
@@ -79,29 +78,6 @@ def only(params: SinsParameters, source: str | None) -> SinsParameters:
     return alone
 
 
-LONGEST_STEP = 60.0
-"""Longest step [s] discretised at once: longer spans are reached by doubling."""
-
-
-def _over(system: LinearSystem, t: float) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
-    """(Phi, Gamma, Qd) over ``t`` [s] > 0: one exact step of ``t / 2^k``, doubled k times.
-
-    Van Loan's exponential grows like exp(t / tau) in its -F block for a state decaying with
-    time constant tau, so one step of hours loses Qd to cancellation (measured: negative
-    variances at t = 3600 s with tau = 100 s). Doubling, ``Qd(2h) = Phi Qd Phi^T + Qd``,
-    ``Gamma(2h) = Phi Gamma + Gamma``, ``Phi(2h) = Phi^2``, is exact and stays accurate.
-    """
-    decay = max([1.0 / LONGEST_STEP, *(-np.diag(system.F))])
-    k = max(0, math.ceil(math.log2(t * decay))) if t * decay > 1.0 else 0
-    d = discretise(system, t / 2.0**k)
-    phi, gamma, qd = d.phi, d.gamma, d.qd
-    for _ in range(k):
-        qd = phi @ qd @ phi.T + qd
-        gamma = phi @ gamma + gamma
-        phi = phi @ phi
-    return phi, gamma, 0.5 * (qd + qd.T)
-
-
 def _covariance_and_mean(params: SinsParameters, t: float) -> tuple[np.ndarray, np.ndarray]:
     """(9x9 covariance, 9 means) of the navigation errors at ``t`` [s], the known biases on."""
     system = build_system(params)
@@ -109,10 +85,10 @@ def _covariance_and_mean(params: SinsParameters, t: float) -> tuple[np.ndarray, 
     if t == 0.0:
         p, mean = p0, system.initial_mean
     else:
-        phi, gamma, qd = _over(system, t)
-        p = phi @ p0 @ phi.T + qd
+        d = discretise(system, t)  # long spans by doubling, exactly
+        p = d.phi @ p0 @ d.phi.T + d.qd
         u = np.array([params.get(name) for name in KNOWN_BIASES], dtype=float)
-        mean = phi @ system.initial_mean + gamma @ u
+        mean = d.phi @ system.initial_mean + d.gamma @ u
     kept = np.flatnonzero(system.error_index >= 0)
     index = system.error_index[kept]
     cov, mu = np.zeros((9, 9)), np.zeros(9)
