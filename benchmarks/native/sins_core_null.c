@@ -5,12 +5,25 @@
 
 #include <string.h>
 
-void sins_stepper_init(SinsStepper *s, const SinsParams *p)
+static double no_states[1];
+
+double sins_canonical_step(double step) { return step; }
+
+int sins_stepper_init(SinsStepper *s, const SinsParams *p)
 {
     s->params = *p;
     s->sys.n = 0;
     s->time = 0.0;
     s->steps = 0;
+    return 0;
+}
+
+void sins_stepper_release(SinsStepper *s) { (void)s; }
+
+int sins_stepper_clone(SinsStepper *dst, const SinsStepper *src)
+{
+    *dst = *src; /* no arena to copy */
+    return 0;
 }
 
 void sins_stepper_reset(SinsStepper *s) { s->time = 0.0; }
@@ -23,6 +36,7 @@ void sins_stepper_set_external(SinsStepper *s, const double external[SINS_N_INPU
 int sins_stepper_step(SinsStepper *s, double h)
 {
     s->time += h;
+    s->steps += 1;
     return 0;
 }
 
@@ -32,7 +46,11 @@ void sins_stepper_outputs(const SinsStepper *s, double out[SINS_N_OUTPUTS])
     memset(out, 0, SINS_N_OUTPUTS * sizeof *out);
 }
 
-const double *sins_stepper_states(const SinsStepper *s) { return s->work[0]; }
+const double *sins_stepper_states(const SinsStepper *s)
+{
+    (void)s;
+    return no_states;
+}
 
 void sins_stepper_set_states(SinsStepper *s, const double *z) { (void)s, (void)z; }
 
