@@ -97,6 +97,19 @@ def test_every_datasheet_unit_measures_a_unit_of_the_interface() -> None:
         ("vertical_channel=aided", "vertical_channel", 2),
         ("seed=7", "seed", 7),
         ("noise_enabled=false", "noise_enabled", False),
+        # datasheet spellings people paste (issue 12)
+        ("gyro.bias.x=2deg/hr", "gyro.bias.x", 2 * DEG / 3600.0),
+        ("gyro.arw=0.15deg/rt(h)", "gyro.arw", 0.15 * DEG / 60.0),
+        ("gyro.arw=0.15deg/√h", "gyro.arw", 0.15 * DEG / 60.0),
+        ("gyro.arw=0.15°/√h", "gyro.arw", 0.15 * DEG / 60.0),
+        ("gyro.arw=0.15 °/√hr", "gyro.arw", 0.15 * DEG / 60.0),
+        ("accel.vrw=110ug/rtHz", "accel.vrw", 110e-6 * 9.80665),
+        ("accel.vrw=110µg/√Hz", "accel.vrw", 110e-6 * 9.80665),
+        ("accel.vrw=0.065ft/s/sqrt(h)", "accel.vrw", 0.065 * 0.3048 / 60.0),
+        ("accel.vrw=0.06m/s/rt(h)", "accel.vrw", 0.06 / 60.0),
+        ("accel.bias.z=2mg", "accel.bias.z", 2e-3 * 9.80665),
+        ("init.attitude_error.north=0.5mrad", "init.attitude_error.north", 0.5e-3),
+        ("init.attitude_error.down=36arcsec", "init.attitude_error.down", 0.01 * DEG),
     ],
 )
 def test_parse_setting_converts_to_si(item: str, name: str, value: float) -> None:
@@ -223,7 +236,7 @@ def test_progress_callback_gives_the_same_result(
     [
         ("gyro.awr=0.1", ["unknown variable 'gyro.awr'", "gyro.arw"]),
         ("acel.vrw=1e-3", ["unknown variable", "accel.vrw"]),
-        ("gyro.arw=0.15deg/sqrt(hr)", ["unknown unit", "deg/sqrt(h)"]),
+        ("gyro.arw=0.15deg/sqrt(hour)", ["unknown unit", "deg/sqrt(h)"]),
         ("accel.vrw=110ug/sqrt(Hzz)", ["unknown unit", "ug/sqrt(hz)"]),
         ("gyro.arw=3ug", ["not compatible", "rad/s0.5"]),
         ("latitude=55m", ["not compatible", "deg"]),
@@ -605,3 +618,13 @@ def test_montecarlo_fmu_file_needs_the_fmu_engine(
     args = ["montecarlo", "--runs", "4", "--engine", "ensemble", "--fmu", str(fmu_path)]
     assert cli.main(args) == 1
     assert "--engine fmu" in capsys.readouterr().err
+
+
+def test_a_refused_value_is_repeated_as_typed_and_in_si(capsys: pytest.CaptureFixture[str]) -> None:
+    assert cli.main(["budget", "--time", "1", "--set", "gyro.arw=-1deg/sqrt(h)"]) == 1
+    err = capsys.readouterr().err
+    si = -DEG / 60.0
+    assert "gyro.arw must be" in err and "[0, 0.1] rad/s0.5" in err
+    assert f"typed -1deg/sqrt(h), which is {si!r} rad/s0.5" in err, err
+    assert cli.main(["budget", "--time", "1", "--set", "gyro.arw=-1"]) == 1
+    assert "typed" not in capsys.readouterr().err  # an SI value needs no translation

@@ -358,7 +358,10 @@ def _allan_fit(args: argparse.Namespace) -> int:
 
 def _add_model_options(parser: argparse.ArgumentParser) -> None:
     parser.add_argument(
-        "--preset", action="append", default=None, help="IMU preset (see `sinsfmu presets`)"
+        "--preset",
+        action="append",
+        default=None,
+        help="IMU preset name (see `sinsfmu presets`) or a preset file FILE.json",
     )
     parser.add_argument(
         "--set",

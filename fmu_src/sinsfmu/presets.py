@@ -21,13 +21,12 @@ from .units import (
     DEG_PER_H,
     DEG_PER_SQRT_H,
     DEG_PER_SQRT_S,
+    FOOT,
     M_PER_S_PER_SQRT_H,
     MICRO_G,
     MICRO_G_PER_SQRT_HZ,
     MILLI_G,
 )
-
-FT = 0.3048
 
 
 @dataclass(frozen=True)
@@ -84,7 +83,7 @@ PRESETS: dict[str, Preset] = {
             {
                 "gyro.arw": 0.125 * DEG_PER_SQRT_H,
                 "gyro.turn_on_bias_sigma": 1.0 * DEG_PER_H,
-                "accel.vrw": 0.065 * FT * M_PER_S_PER_SQRT_H,
+                "accel.vrw": 0.065 * FOOT * M_PER_S_PER_SQRT_H,
                 "accel.turn_on_bias_sigma": 1.0 * MILLI_G,
             },
         ),

@@ -149,6 +149,8 @@ class Settings:
 
     parameters: dict[str, Value] = field(default_factory=dict)
     inputs: dict[str, float] = field(default_factory=dict)
+    typed: dict[str, str] = field(default_factory=dict)
+    """The value of each name as the user typed it (``-1deg/sqrt(h)``), for messages."""
 
 
 def parse_settings(items: Iterable[str]) -> Settings:
@@ -157,6 +159,7 @@ def parse_settings(items: Iterable[str]) -> Settings:
     derived: dict[str, float] = {}
     for item in items:
         name, value = parse_setting(item)
+        settings.typed[name] = item.split("=", 1)[1].strip()
         if name in DERIVED_SETTINGS:
             derived[name] = float(value)
         elif BY_NAME[name].causality == "input":
@@ -165,6 +168,25 @@ def parse_settings(items: Iterable[str]) -> Settings:
             settings.parameters[name] = value
     settings.parameters.update(derived_parameters(derived, settings.parameters))
     return settings
+
+
+def _with_typed_value(message: str, settings: Settings) -> str:
+    """``message`` of validate(), with the value as the user typed it when it came in a unit.
+
+    ``gyro.arw must be ... rad/s0.5, got -0.000290888`` becomes ``... (typed
+    -1deg/sqrt(h), which is -0.000290888 rad/s0.5)``: the user sees their own number."""
+    name = message.split(" ", 1)[0]
+    typed = settings.typed.get(name)
+    if typed is None or name not in settings.parameters or name not in BY_NAME:
+        return message
+    value, unit = settings.parameters[name], BY_NAME[name].unit or ""
+    try:
+        plain = float(typed) == value  # typed in SI already: nothing to add
+    except ValueError:
+        plain = False
+    if not isinstance(value, float) or plain:
+        return message
+    return f"{message} (typed {typed}, which is {value!r} {unit})".replace(" )", ")")
 
 
 def resolve_parameters(
@@ -182,7 +204,10 @@ def resolve_parameters(
         params.set(name, value)
     if seed is not None:
         params.seed = seed
-    validate(params)
+    try:
+        validate(params)
+    except ValueError as exc:
+        raise ValueError(_with_typed_value(str(exc), settings)) from None
     for name, value in settings.inputs.items():
         if not math.isfinite(value):
             raise ValueError(f"{name} must be a finite number [{BY_NAME[name].unit}]")

@@ -46,6 +46,8 @@ M_PER_S_PER_SQRT_S = 1.0
 MICRO_G_PER_SQRT_HZ = 1e-6 * STANDARD_GRAVITY
 MILLI_G_PER_SQRT_HZ = 1e-3 * STANDARD_GRAVITY
 # Accelerometer bias -> m/s^2
+FOOT = 0.3048
+"""International foot [m] (HG1700-class datasheets quote VRW in ft/s/sqrt(h))."""
 MILLI_G = 1e-3 * STANDARD_GRAVITY
 MICRO_G = 1e-6 * STANDARD_GRAVITY
 # Accelerometer random walk -> m/s^2.5
@@ -114,6 +116,8 @@ _UNITS: dict[str, tuple[float, str]] = {
     "deg": (DEG, "rad"),
     "mrad": (1e-3, "rad"),
     "urad": (1e-6, "rad"),
+    "arcmin": (DEG / 60.0, "rad"),
+    "arcsec": (DEG / 3600.0, "rad"),
     # angular rate
     "rad/s": (1.0, "rad/s"),
     "deg/s": (DEG_PER_S, "rad/s"),
@@ -142,6 +146,7 @@ _UNITS: dict[str, tuple[float, str]] = {
     "m/s/sqrt(s)": (1.0, "m/s1.5"),
     "m/s/sqrt(h)": (M_PER_S_PER_SQRT_H, "m/s1.5"),
     "m/s/h0.5": (M_PER_S_PER_SQRT_H, "m/s1.5"),
+    "ft/s/sqrt(h)": (FOOT / SQRT_HOUR, "m/s1.5"),
     "ug/sqrt(hz)": (MICRO_G_PER_SQRT_HZ, "m/s1.5"),
     "mg/sqrt(hz)": (MILLI_G_PER_SQRT_HZ, "m/s1.5"),
     "m/s2/sqrt(hz)": (1.0, "m/s1.5"),
@@ -157,6 +162,7 @@ _UNITS: dict[str, tuple[float, str]] = {
     "min": (60.0, "s"),
     "h": (HOUR, "s"),
     "1": (1.0, "1"),
+    "ppm": (1e-6, "1"),
 }
 
 
@@ -165,10 +171,18 @@ def known_units() -> list[str]:
     return sorted(_UNITS)
 
 
+_ROOT = re.compile(r"(?:√|(?<![a-z])rt)\(?([a-z]+)\)?")
+_HOUR = re.compile(r"(?<![a-z])hrs?(?![a-z])")
+
+
 def normalise_unit(unit: str) -> str:
-    """The lookup spelling of ``unit``: lower case, no blanks, u for micro, sqrt for the root."""
-    key = unit.strip().lower().replace(" ", "").replace("µ", "u").replace("micro-", "u")
-    return key.replace("√", "sqrt")
+    """The lookup spelling of ``unit`` as datasheets write it: lower case, no blanks, ``u``
+    for micro, ``deg`` for the degree sign, ``h`` for ``hr``, and the root as ``sqrt(x)``
+    whether written ``√x``, ``√(x)``, ``rt(x)`` or ``rtx`` (``deg/√h``, ``°/rt(hr)``,
+    ``ug/rtHz`` are ``deg/sqrt(h)``, ``deg/sqrt(h)``, ``ug/sqrt(hz)``)."""
+    key = unit.strip().lower().replace(" ", "").replace("µ", "u").replace("μ", "u")
+    key = key.replace("micro-", "u").replace("°", "deg")
+    return _ROOT.sub(r"sqrt(\1)", _HOUR.sub("h", key))
 
 
 def _entry(unit: str) -> tuple[float, str]:
