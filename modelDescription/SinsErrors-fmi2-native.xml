@@ -1,5 +1,5 @@
 <?xml version="1.0" encoding="UTF-8"?>
-<fmiModelDescription fmiVersion="2.0" modelName="SinsErrors" guid="{e0616ad9-70c3-5c28-ac30-e77f4f2afbdb}" description="Strapdown INS error dynamics (Schuler loop after Matveev, Tula State University; Earth rate; vertical channel): attitude, velocity and position errors from gyro and accelerometer noise and biases, with their predicted 1-sigma envelopes" author="SinsErrors developers" version="0.1.0" license="MIT" generationTool="sinsfmu 0.1.0 (native C99)" generationDateAndTime="2026-12-17T17:32:38Z" variableNamingConvention="structured" numberOfEventIndicators="0">
+<fmiModelDescription fmiVersion="2.0" modelName="SinsErrors" guid="{95e19bfb-53eb-5c61-a446-6fb5b7aa3025}" description="Strapdown INS error dynamics (Schuler loop after Matveev, Tula State University; Earth rate; vertical channel): attitude, velocity and position errors from gyro and accelerometer noise and biases, with their predicted 1-sigma envelopes" author="SinsErrors developers" version="0.1.0" license="MIT" generationTool="sinsfmu 0.1.0 (native C99)" generationDateAndTime="2026-12-17T17:57:39Z" variableNamingConvention="structured" numberOfEventIndicators="0">
   <CoSimulation modelIdentifier="SinsErrors" needsExecutionTool="false" canHandleVariableCommunicationStepSize="true" canInterpolateInputs="false" canBeInstantiatedOnlyOncePerProcess="false" canGetAndSetFMUstate="true" canSerializeFMUstate="true" canNotUseMemoryManagementFunctions="true">
     <SourceFiles>
       <File name="sins_memory.c"/>
@@ -289,6 +289,9 @@
     <ScalarVariable name="sigma.position.down" valueReference="72" description="Predicted 1-sigma of the position error, down [m]" causality="output" variability="continuous">
       <Real unit="m"/>
     </ScalarVariable>
+    <ScalarVariable name="sigma.position.horizontal" valueReference="73" description="Predicted horizontal position error DRMS, sqrt(sigma north^2 + sigma east^2): the RMS of position_error.horizontal [m]" causality="output" variability="continuous">
+      <Real unit="m"/>
+    </ScalarVariable>
   </ModelVariables>
   <ModelStructure>
     <Outputs>
@@ -320,6 +323,7 @@
       <Unknown index="71" dependencies=""/>
       <Unknown index="72" dependencies=""/>
       <Unknown index="73" dependencies=""/>
+      <Unknown index="74" dependencies=""/>
     </Outputs>
     <InitialUnknowns>
       <Unknown index="46" dependencies="18"/>
@@ -350,6 +354,7 @@
       <Unknown index="71" dependencies=""/>
       <Unknown index="72" dependencies=""/>
       <Unknown index="73" dependencies=""/>
+      <Unknown index="74" dependencies=""/>
     </InitialUnknowns>
   </ModelStructure>
 </fmiModelDescription>

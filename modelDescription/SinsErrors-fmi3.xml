@@ -1,5 +1,5 @@
 <?xml version="1.0" encoding="UTF-8"?>
-<fmiModelDescription fmiVersion="3.0" modelName="SinsErrors" instantiationToken="{0e2fbd89-e277-5656-91b9-4d99809b4c94}" description="Strapdown INS error dynamics (Schuler loop after Matveev, Tula State University; Earth rate; vertical channel): attitude, velocity and position errors from gyro and accelerometer noise and biases, with their predicted 1-sigma envelopes" author="SinsErrors developers" version="0.1.0" license="MIT" generationTool="sinsfmu 0.1.0 (native C99)" generationDateAndTime="2026-12-17T17:32:41Z" variableNamingConvention="structured">
+<fmiModelDescription fmiVersion="3.0" modelName="SinsErrors" instantiationToken="{71ccedbe-4558-534c-a121-aa1093c9b49d}" description="Strapdown INS error dynamics (Schuler loop after Matveev, Tula State University; Earth rate; vertical channel): attitude, velocity and position errors from gyro and accelerometer noise and biases, with their predicted 1-sigma envelopes" author="SinsErrors developers" version="0.1.0" license="MIT" generationTool="sinsfmu 0.1.0 (native C99)" generationDateAndTime="2026-12-17T17:57:42Z" variableNamingConvention="structured">
   <CoSimulation modelIdentifier="SinsErrors" needsExecutionTool="false" canBeInstantiatedOnlyOncePerProcess="false" canGetAndSetFMUState="true" canSerializeFMUState="true" canHandleVariableCommunicationStepSize="true" hasEventMode="false"/>
   <UnitDefinitions>
     <Unit name="rad">
@@ -53,7 +53,7 @@
   </LogCategories>
   <DefaultExperiment startTime="0" stopTime="180" stepSize="0.01"/>
   <ModelVariables>
-    <Float64 name="time" valueReference="73" description="Simulation time [s]" causality="independent" variability="continuous" unit="s"/>
+    <Float64 name="time" valueReference="74" description="Simulation time [s]" causality="independent" variability="continuous" unit="s"/>
     <Int32 name="mode" valueReference="0" description="Model: 1 = schuler (the paper's decoupled channels), 2 = earth_rate (Earth-rate and Coriolis coupling at latitude)" causality="parameter" variability="fixed" min="1" max="2" start="1"/>
     <Float64 name="gyro.arw" valueReference="1" description="Gyro angle random walk, white rate noise density [rad/s0.5]" causality="parameter" variability="fixed" unit="rad/s0.5" displayUnit="deg/h0.5" min="0.0" max="0.1" start="0.0008727"/>
     <Float64 name="gyro.turn_on_bias_sigma" valueReference="2" description="Gyro turn-on bias 1-sigma, random constant per run [rad/s]" causality="parameter" variability="fixed" unit="rad/s" displayUnit="deg/h" min="0.0" max="1.0" start="0.0"/>
@@ -127,6 +127,7 @@
     <Float64 name="sigma.position.north" valueReference="70" description="Predicted 1-sigma of the position error, north [m]" causality="output" variability="continuous" unit="m"/>
     <Float64 name="sigma.position.east" valueReference="71" description="Predicted 1-sigma of the position error, east [m]" causality="output" variability="continuous" unit="m"/>
     <Float64 name="sigma.position.down" valueReference="72" description="Predicted 1-sigma of the position error, down [m]" causality="output" variability="continuous" unit="m"/>
+    <Float64 name="sigma.position.horizontal" valueReference="73" description="Predicted horizontal position error DRMS, sqrt(sigma north^2 + sigma east^2): the RMS of position_error.horizontal [m]" causality="output" variability="continuous" unit="m"/>
   </ModelVariables>
   <ModelStructure>
     <Output valueReference="45" dependencies=""/>
@@ -157,6 +158,7 @@
     <Output valueReference="70" dependencies=""/>
     <Output valueReference="71" dependencies=""/>
     <Output valueReference="72" dependencies=""/>
+    <Output valueReference="73" dependencies=""/>
     <InitialUnknown valueReference="45" dependencies="17"/>
     <InitialUnknown valueReference="46" dependencies="18"/>
     <InitialUnknown valueReference="47" dependencies="19"/>
@@ -185,5 +187,6 @@
     <InitialUnknown valueReference="70" dependencies=""/>
     <InitialUnknown valueReference="71" dependencies=""/>
     <InitialUnknown valueReference="72" dependencies=""/>
+    <InitialUnknown valueReference="73" dependencies=""/>
   </ModelStructure>
 </fmiModelDescription>

@@ -1,5 +1,5 @@
 <?xml version="1.0" encoding="UTF-8"?>
-<fmiModelDescription fmiVersion="2.0" modelName="SinsErrors" guid="{c4435034-fa3a-11f1-a9b9-02fc00000001}" description="Strapdown INS error dynamics (Schuler loop after Matveev, Tula State University; Earth rate; vertical channel): attitude, velocity and position errors from gyro and accelerometer noise and biases, with their predicted 1-sigma envelopes" author="SinsErrors developers" version="0.1.0" license="MIT" generationTool="sinsfmu 0.1.0 (pythonfmu 0.7)" generationDateAndTime="2026-12-17T16:56:13Z" variableNamingConvention="structured" numberOfEventIndicators="0">
+<fmiModelDescription fmiVersion="2.0" modelName="SinsErrors" guid="{57be8646-fa43-11f1-b55c-02fc00000001}" description="Strapdown INS error dynamics (Schuler loop after Matveev, Tula State University; Earth rate; vertical channel): attitude, velocity and position errors from gyro and accelerometer noise and biases, with their predicted 1-sigma envelopes" author="SinsErrors developers" version="0.1.0" license="MIT" generationTool="sinsfmu 0.1.0 (pythonfmu 0.7)" generationDateAndTime="2026-12-17T17:57:36Z" variableNamingConvention="structured" numberOfEventIndicators="0">
 	<CoSimulation modelIdentifier="SinsErrors" needsExecutionTool="true" canHandleVariableCommunicationStepSize="true" canInterpolateInputs="false" canBeInstantiatedOnlyOncePerProcess="false" canGetAndSetFMUstate="true" canSerializeFMUstate="true" canNotUseMemoryManagementFunctions="true"/>
 	<UnitDefinitions>
 		<Unit name="rad">
@@ -272,6 +272,9 @@
 		<ScalarVariable name="sigma.position.down" valueReference="72" description="Predicted 1-sigma of the position error, down [m]" causality="output" variability="continuous">
 			<Real unit="m"/>
 		</ScalarVariable>
+		<ScalarVariable name="sigma.position.horizontal" valueReference="73" description="Predicted horizontal position error DRMS, sqrt(sigma north^2 + sigma east^2): the RMS of position_error.horizontal [m]" causality="output" variability="continuous">
+			<Real unit="m"/>
+		</ScalarVariable>
 	</ModelVariables>
 	<ModelStructure>
 		<Outputs>
@@ -303,6 +306,7 @@
 			<Unknown index="71" dependencies=""/>
 			<Unknown index="72" dependencies=""/>
 			<Unknown index="73" dependencies=""/>
+			<Unknown index="74" dependencies=""/>
 		</Outputs>
 		<InitialUnknowns>
 			<Unknown index="46" dependencies="18"/>
@@ -333,6 +337,7 @@
 			<Unknown index="71" dependencies=""/>
 			<Unknown index="72" dependencies=""/>
 			<Unknown index="73" dependencies=""/>
+			<Unknown index="74" dependencies=""/>
 		</InitialUnknowns>
 	</ModelStructure>
 </fmiModelDescription>

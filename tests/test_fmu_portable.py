@@ -66,9 +66,21 @@ def _assert_sigmas(actual: dict[str, float], t: float, arw: float, vrw: float) -
 
 
 def _clean_env(tmp: Path, **extra: str) -> dict[str, str]:
-    """The environment without any Python or pip-cache settings, temp files under tmp."""
+    """The environment without any Python or pip-cache settings, temp files under tmp.
+
+    PATH loses this virtualenv's bin too (.ci/run puts it first): an embedded interpreter
+    finds its home through ``python3`` on PATH and would take the venv's packages along.
+    """
     env = {k: v for k, v in os.environ.items() if not k.startswith(("PYTHON", "VIRTUAL_ENV"))}
     env.pop("PIP_CACHE_DIR", None)
+    if sys.prefix != sys.base_prefix:
+        venv = Path(sys.prefix).resolve()
+        kept = [
+            p
+            for p in env.get("PATH", "").split(os.pathsep)
+            if venv not in Path(p).resolve().parents and Path(p).resolve() != venv
+        ]
+        env["PATH"] = os.pathsep.join(kept)
     env["TMPDIR"] = str(tmp)
     env.update(extra)
     return env

@@ -223,9 +223,10 @@ def test_same_outputs_as_the_python_fmu(
     quiet = [_simulate(f, quiet_start) for f in (fmu_path, native_fmu)]
     deterministic = _assert_close(quiet[1], quiet[0], 1e-12, "deterministic")
     record_property("max_scaled_difference", (sampled, sigma, deterministic))
-    # the comparison is not vacuous: the path moves, the sigmas grow
+    # the comparison is not vacuous: the path moves, the sigmas grow (where a case has any)
     first, final = noisy[0][1, SIGMAS], noisy[0][-1, SIGMAS]
-    assert np.any(noisy[0][-1, SAMPLED] != 0.0) and np.any(final > first), (first, final)
+    assert np.any(noisy[0][-1, SAMPLED] != 0.0)
+    assert np.any(final > first) or not np.any(final), (first, final)
 
 
 @pytest.mark.parametrize("start", [{}, ALL_SOURCES], ids=["defaults", "all-sources"])

@@ -17,6 +17,7 @@ import pytest
 
 from sinsfmu.native_build import CORE_SOURCES, NATIVE_DIR, OPTIMISATION, compiler
 from sinsfmu.philox import NormalBuffer, philox4x64_10
+from sinsfmu.stepper import OUTPUT_NAMES
 
 KERNEL_CHECK = Path(__file__).resolve().parent / "native" / "kernel_check.c"
 
@@ -50,8 +51,8 @@ def test_clang_builds_the_sources_and_gives_the_same_run(
 ) -> None:
     clang = [sys.executable, "-m", "ziglang", "cc"]
     exe = _compile(clang, tmp_path / "kernel_check_clang")
-    expected = _numbers(kernel_check, "run", "all", 2000).reshape(-1, 28)
-    got = _numbers(exe, "run", "all", 2000).reshape(-1, 28)
+    expected = _numbers(kernel_check, "run", "all", 2000).reshape(-1, len(OUTPUT_NAMES))
+    got = _numbers(exe, "run", "all", 2000).reshape(-1, len(OUTPUT_NAMES))
     scale = np.abs(expected).max(axis=0) + 1e-300
     assert float((np.abs(got - expected) / scale).max()) < 1e-12
 

@@ -243,6 +243,7 @@ void sins_stepper_outputs(const SinsStepper *s, double out[SINS_N_OUTPUTS])
     for (i = 0; i < s->covariance.m; ++i) {
         out[s->sigma_output[i]] = sins_covariance_sigma(&s->covariance, i);
     }
+    out[SINS_OUT_SIGMA_HORIZONTAL] = hypot(out[SINS_OUT_SIGMA + 6], out[SINS_OUT_SIGMA + 7]);
 }
 
 void sins_stepper_covariance(SinsStepper *s, double *out)

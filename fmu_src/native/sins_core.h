@@ -40,7 +40,8 @@ enum {
     SINS_OUT_ACCEL_X, SINS_OUT_ACCEL_Y, SINS_OUT_ACCEL_Z,
     SINS_OUT_HORIZONTAL,
     SINS_OUT_SIGMA, /* 9 sigmas: attitude N E D, velocity N E D, position N E D */
-    SINS_N_OUTPUTS = SINS_OUT_SIGMA + 9
+    SINS_OUT_SIGMA_HORIZONTAL = SINS_OUT_SIGMA + 9, /* DRMS: hypot of the position N, E sigmas */
+    SINS_N_OUTPUTS
 };
 
 typedef struct {

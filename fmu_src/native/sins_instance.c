@@ -366,8 +366,6 @@ static int undo_step(SinsInstance *inst, const StepUndo *undo)
     return 0;
 }
 
-typedef char outputs_in_fours[SINS_N_OUTPUTS % 4 == 0 ? 1 : -1]; /* not_finite's loop */
-
 /* The name of the first non-finite output or model state (out, the run's z), or NULL. */
 static const char *not_finite(const SinsStepper *run, const double out[SINS_N_OUTPUTS])
 {
@@ -381,6 +379,9 @@ static const char *not_finite(const SinsStepper *run, const double out[SINS_N_OU
         sum[1] += out[k + 1] - out[k + 1];
         sum[2] += out[k + 2] - out[k + 2];
         sum[3] += out[k + 3] - out[k + 3];
+    }
+    for (; k < SINS_N_OUTPUTS; ++k) {
+        sum[0] += out[k] - out[k];
     }
     for (k = 0; k < run->sys.n; ++k) {
         sum[0] += z[k] - z[k];

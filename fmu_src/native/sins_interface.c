@@ -180,6 +180,7 @@ const char *const sins_variable_names[SINS_N_VARIABLES] = {
     "sigma.position.north",
     "sigma.position.east",
     "sigma.position.down",
+    "sigma.position.horizontal",
 };
 
 const int sins_input_target[SINS_N_INPUT_VARS] = {0, 1, 2, 0, 1, 2, 3, 4, 5, 3, 4, 5};

@@ -115,6 +115,7 @@ typedef struct {
 #define SINS_VR_SIGMA_POSITION_NORTH 70
 #define SINS_VR_SIGMA_POSITION_EAST 71
 #define SINS_VR_SIGMA_POSITION_DOWN 72
+#define SINS_VR_SIGMA_POSITION_HORIZONTAL 73
 
 #define SINS_N_PARAMETERS 33 /* value references 0 .. 32 */
 #define SINS_N_REAL_PARAMS 29
@@ -122,9 +123,9 @@ typedef struct {
 #define SINS_VR_FIRST_INPUT 33
 #define SINS_N_INPUT_VARS 12
 #define SINS_VR_FIRST_OUTPUT 45
-#define SINS_N_OUTPUT_VARS 28
-#define SINS_N_VARIABLES 73
-#define SINS_VR_TIME 73 /* FMI 3.0 only: the independent variable */
+#define SINS_N_OUTPUT_VARS 29
+#define SINS_N_VARIABLES 74
+#define SINS_VR_TIME 74 /* FMI 3.0 only: the independent variable */
 
 /* Stochastic sources per sensor axis (sensors.SOURCE_TABLE), in state order. */
 #define SINS_N_SENSORS 2
@@ -138,8 +139,8 @@ enum {
 
 /* Identities of the native FMUs: name-based UUIDs of the interface above, so a
  * changed interface never passes for the old one (codegen.interface_guid). */
-#define SINS_FMI2_GUID "{e0616ad9-70c3-5c28-ac30-e77f4f2afbdb}"
-#define SINS_FMI3_TOKEN "{0e2fbd89-e277-5656-91b9-4d99809b4c94}"
+#define SINS_FMI2_GUID "{95e19bfb-53eb-5c61-a446-6fb5b7aa3025}"
+#define SINS_FMI3_TOKEN "{71ccedbe-4558-534c-a121-aa1093c9b49d}"
 
 /* Serialized FMU state: byte offset of each header field (codegen.state_layout). */
 #define SINS_STATE_AT_MAGIC 0u /* 16 bytes: magic "SinsErrorsNative" (no terminator) */

@@ -21,7 +21,7 @@ import numpy as np
 from .discretize import canonical_step
 from .ensemble_normals import normals_for_seeds
 from .params import SinsParameters
-from .stepper import _HORIZONTAL, _SIGMA, OUTPUT_NAMES, Stepper, _output_maps
+from .stepper import _HORIZONTAL, _PREDICTED, OUTPUT_NAMES, Stepper, _output_maps
 
 CHUNK_STEPS = 256
 """Steps whose normals are drawn at a time (memory: runs x CHUNK_STEPS x states doubles)."""
@@ -97,7 +97,7 @@ def run_seeded_ensemble(
         linear = c @ v[:n] + (d @ u)[:, None]
         out[:, k, :_HORIZONTAL] = linear.T
         out[:, k, _HORIZONTAL] = np.hypot(linear[9], linear[10])
-        out[:, k, _SIGMA] = reference.outputs()[_SIGMA]
+        out[:, k, _PREDICTED] = reference.outputs()[_PREDICTED]
 
     if recorded[0] == 0:
         record(0)

@@ -64,11 +64,20 @@ SIGMA_OUTPUT_NAMES = (
     "sigma.position.east",
     "sigma.position.down",
 )
-OUTPUT_NAMES = LINEAR_OUTPUT_NAMES + ("position_error.horizontal",) + SIGMA_OUTPUT_NAMES
+OUTPUT_NAMES = (
+    LINEAR_OUTPUT_NAMES
+    + ("position_error.horizontal",)
+    + SIGMA_OUTPUT_NAMES
+    + ("sigma.position.horizontal",)
+)
 """Every output of the model, in the order of :meth:`Stepper.outputs`."""
 
 _HORIZONTAL = len(LINEAR_OUTPUT_NAMES)
-_SIGMA = slice(_HORIZONTAL + 1, len(OUTPUT_NAMES))
+_SIGMA = slice(_HORIZONTAL + 1, _HORIZONTAL + 1 + len(SIGMA_OUTPUT_NAMES))
+_SIGMA_HORIZONTAL = _SIGMA.stop
+"""``sigma.position.horizontal``: DRMS, ``sqrt(sigma_pN^2 + sigma_pE^2)`` (horizontal.py)."""
+_PREDICTED = slice(_SIGMA.start, len(OUTPUT_NAMES))
+"""Every output that is a prediction (the same in every run of one parameter set)."""
 _STATE_FORMAT = "sinsfmu.stepper/1"
 
 
@@ -262,6 +271,7 @@ class Stepper:
             self._sigma_view[:] = self._covariance.sigma
         else:
             out[self._sigma_positions] = self._covariance.sigma
+        out[_SIGMA_HORIZONTAL] = math.hypot(out[_SIGMA.start + 6], out[_SIGMA.start + 7])
         return out
 
     def error_states(self) -> np.ndarray:

@@ -112,6 +112,14 @@ def _inputs() -> list[Variable]:
 def _output_info(name: str) -> tuple[str, str | None, str, tuple[str, ...]]:
     parts = name.split(".")
     deps: tuple[str, ...]
+    if name == "sigma.position.horizontal":
+        return (
+            "m",
+            None,
+            "Predicted horizontal position error DRMS, sqrt(sigma north^2 + sigma east^2): the "
+            "RMS of position_error.horizontal [m]",
+            (),
+        )
     if parts[0] == "sigma":
         unit, display = {
             "attitude": ("rad", "deg"),
