@@ -59,6 +59,7 @@ def test_total_is_the_fmus_sigma_and_the_mean_its_noise_free_run(
     np.testing.assert_allclose(
         result.total, [outputs[n] for n in SIGMA_NAMES], rtol=1e-9, atol=1e-300
     )
+    assert outputs["sigma.position.horizontal"] == pytest.approx(result.horizontal.drms, rel=1e-9)
     mean = result.known_bias + result.initial_errors
     scale = np.max(np.abs(mean))
     assert scale > 0

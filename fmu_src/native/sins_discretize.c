@@ -198,6 +198,23 @@ int sins_doublings(int n, const double *F, double h)
     return k;
 }
 
+/* out = a b + d: a rows x inner, b's entry (q, j) at b[q * bq + j * bj], d and out rows x
+ * cols (out must not alias a or b). */
+static void mul_add(int rows, int inner, int cols, const double *a, const double *b, int bq,
+                    int bj, const double *d, double *out)
+{
+    int i, j, q;
+    for (i = 0; i < rows; ++i) {
+        for (j = 0; j < cols; ++j) {
+            double sum = 0.0;
+            for (q = 0; q < inner; ++q) {
+                sum += a[i * inner + q] * b[q * bq + j * bj];
+            }
+            out[i * cols + j] = sum + d[i * cols + j];
+        }
+    }
+}
+
 /* Double a step k times: Qd = Phi Qd Phi^T + Qd, Gamma = Phi Gamma + Gamma, Phi = Phi^2
  * (in that order and association, as discretize.discretise). 0, or -1 out of memory. */
 static int double_step(int n, int k, double *phi, double *gamma, double *qd)
@@ -206,7 +223,7 @@ static int double_step(int n, int k, double *phi, double *gamma, double *qd)
     double *t1 = malloc((size_t)(n * n) * sizeof *t1);
     double *t2 = malloc((size_t)(n * n) * sizeof *t2);
     double *g = malloc((size_t)(n * m) * sizeof *g);
-    int r, i, j, q;
+    int r;
     if (t1 == NULL || t2 == NULL || g == NULL) {
         free(t1);
         free(t2);
@@ -214,28 +231,12 @@ static int double_step(int n, int k, double *phi, double *gamma, double *qd)
         return -1;
     }
     for (r = 0; r < k; ++r) {
-        sins_matmul((size_t)n, phi, qd, t1); /* t1 = Phi Qd */
-        for (i = 0; i < n; ++i) {           /* qd = t1 Phi^T + qd */
-            for (j = 0; j < n; ++j) {
-                double sum = 0.0;
-                for (q = 0; q < n; ++q) {
-                    sum += t1[i * n + q] * phi[j * n + q];
-                }
-                t2[i * n + j] = sum + qd[i * n + j];
-            }
-        }
+        sins_matmul((size_t)n, phi, qd, t1);       /* t1 = Phi Qd */
+        mul_add(n, n, n, t1, phi, 1, n, qd, t2);    /* t1 Phi^T + Qd: b(q, j) = Phi[j][q] */
         memcpy(qd, t2, (size_t)(n * n) * sizeof *qd);
-        for (i = 0; i < n; ++i) { /* gamma = Phi gamma + gamma */
-            for (j = 0; j < m; ++j) {
-                double sum = 0.0;
-                for (q = 0; q < n; ++q) {
-                    sum += phi[i * n + q] * gamma[q * m + j];
-                }
-                g[i * m + j] = sum + gamma[i * m + j];
-            }
-        }
+        mul_add(n, n, m, phi, gamma, m, 1, gamma, g); /* Phi Gamma + Gamma */
         memcpy(gamma, g, (size_t)(n * m) * sizeof *gamma);
-        sins_matmul((size_t)n, phi, phi, t1); /* phi = phi^2 */
+        sins_matmul((size_t)n, phi, phi, t1); /* Phi^2 */
         memcpy(phi, t1, (size_t)(n * n) * sizeof *phi);
     }
     free(t1);
