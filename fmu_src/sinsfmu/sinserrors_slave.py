@@ -266,8 +266,10 @@ class SinsErrors(Fmi2Slave):
             )
         for k, var in enumerate(self._variables.INPUTS):
             self._register(var, getter=self._input_getter(k), setter=self._input_setter(k))
+        self._first_output = len(self.vars)
         for k, var in enumerate(self._variables.OUTPUTS):
             self._register(var, getter=self._output_getter(k), setter=None)
+        self._end_output = len(self.vars)  # outputs: value references first .. end - 1
 
     # -- variable plumbing ---------------------------------------------------------------
     def _register(self, var: Any, getter: Any, setter: Any) -> None:
@@ -487,6 +489,10 @@ class SinsErrors(Fmi2Slave):
             self._build_model()  # outputs of the values set so far (only Reals are outputs)
             if self._init_error is not None:
                 self._error(f"{function}: outputs cannot be computed yet: {self._init_error}")
+        if kind == "Real" and vrs and min(vrs) >= self._first_output:
+            if max(vrs) < self._end_output:  # outputs only, what a master reads every step
+                first, outputs = self._first_output, self._outputs
+                return [outputs[vr - first] for vr in vrs]
         getters, convert = self._getters[kind], _CONVERT[kind]
         try:
             return [convert(getters[vr]()) for vr in vrs]
