@@ -12,7 +12,7 @@ from dataclasses import dataclass
 import numpy as np
 
 from .discretize import discretise
-from .model import ERROR_STATE_NAMES, build_system
+from .model import ERROR_STATE_NAMES, build_system, known_bias
 from .params import SinsParameters
 
 
@@ -85,7 +85,7 @@ def run_ensemble(
     current = buffers[0]
     current[:n] = system.initial_mean[:, None]
     current[:n] += system.initial_sigma[:, None] * rng.standard_normal((n, runs))
-    u = np.array(params.gyro.bias.as_tuple() + params.accel.bias.as_tuple(), dtype=float)
+    u = np.array(known_bias(params), dtype=float)
     drift = (d.gamma @ u)[:, None]
     has_drift = bool(np.any(drift))
 

@@ -20,27 +20,27 @@ import numpy as np
 
 from .discretize import discretise
 from .horizontal import HorizontalAccuracy, horizontal_accuracy
-from .model import build_system
+from .model import build_system, known_bias
 from .params import SinsParameters, validate
+from .sensors import SENSORS, SOURCE_TABLE, sensor_parameter_name
 
-SOURCES: dict[str, str] = {
-    "gyro.arw": "gyro white noise (ARW)",
-    "gyro.turn_on_bias_sigma": "gyro turn-on bias",
-    "gyro.markov_bias_sigma": "gyro Gauss-Markov bias",
-    "gyro.rate_random_walk": "gyro rate random walk",
-    "accel.vrw": "accel white noise (VRW)",
-    "accel.turn_on_bias_sigma": "accel turn-on bias",
-    "accel.markov_bias_sigma": "accel Gauss-Markov bias",
-    "accel.random_walk": "accel random walk",
-}
+
+def _random_sources() -> dict[str, str]:
+    """Each sensor's white noise, then its sources of :data:`sensors.SOURCE_TABLE`, by the
+    parameter that switches each on, with a label."""
+    sources = {}
+    for sensor in SENSORS:
+        white = sensor_parameter_name(sensor, "white_noise")
+        sources[white] = f"{sensor} white noise ({white.split('.')[1].upper()})"
+        for source in SOURCE_TABLE:
+            name = sensor_parameter_name(sensor, source.present_if)
+            sources[name] = f"{sensor} {source.name.replace('_', ' ')}"
+    return sources
+
+
+SOURCES: dict[str, str] = _random_sources()
 """The random sources, by the parameter that switches each on (a zero turns it off)."""
 
-KNOWN_BIASES = tuple(f"{s}.bias.{a}" for s in ("gyro", "accel") for a in "xyz")
-INITIAL_ERRORS = tuple(
-    f"init.{kind}.{axis}"
-    for kind in ("attitude_error", "velocity_error", "position_error")
-    for axis in ("north", "east", "down")
-)
 QUANTITIES = ("attitude", "velocity", "position")
 AXES = ("north", "east", "down")
 
@@ -78,28 +78,34 @@ def only(params: SinsParameters, source: str | None) -> SinsParameters:
     return alone
 
 
-def _covariance_and_mean(params: SinsParameters, t: float) -> tuple[np.ndarray, np.ndarray]:
-    """(9x9 covariance, 9 means) of the navigation errors at ``t`` [s], the known biases on."""
+def _at(params: SinsParameters, t: float) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+    """Of the nine navigation errors at ``t`` [s], from one exact discretisation over
+    [0, t]: the 9x9 covariance, the mean from the initial errors and the mean from the
+    known biases."""
     system = build_system(params)
     p0 = system.initial_covariance()
     if t == 0.0:
-        p, mean = p0, system.initial_mean
+        p, from_init, from_bias = p0, system.initial_mean, np.zeros(system.n_states)
     else:
         d = discretise(system, t)  # long spans by doubling, exactly
         p = d.phi @ p0 @ d.phi.T + d.qd
-        u = np.array([params.get(name) for name in KNOWN_BIASES], dtype=float)
-        mean = d.phi @ system.initial_mean + d.gamma @ u
+        from_init = d.phi @ system.initial_mean
+        from_bias = d.gamma @ np.array(known_bias(params))
     kept = np.flatnonzero(system.error_index >= 0)
     index = system.error_index[kept]
-    cov, mu = np.zeros((9, 9)), np.zeros(9)
+    cov, means = np.zeros((9, 9)), np.zeros((2, 9))
     cov[np.ix_(kept, kept)] = p[np.ix_(index, index)]
-    mu[kept] = mean[index]
-    return cov, mu
+    means[0, kept], means[1, kept] = from_init[index], from_bias[index]
+    return cov, means[0], means[1]
 
 
 def error_covariance(params: SinsParameters, t: float) -> np.ndarray:
     """9x9 covariance of the navigation errors of the whole model at ``t`` [s]."""
-    return _covariance_and_mean(params, t)[0]
+    return _at(params, t)[0]
+
+
+def _sigma(cov: np.ndarray) -> np.ndarray:
+    return np.sqrt(np.clip(np.diag(cov), 0.0, None))
 
 
 def error_budget(params: SinsParameters, t: float) -> ErrorBudget:
@@ -107,20 +113,15 @@ def error_budget(params: SinsParameters, t: float) -> ErrorBudget:
     validate(params)
     if not t >= 0.0:
         raise ValueError(f"the budget time must be >= 0 s, got {t!r}")
-    sources = {}
-    for name in configured_sources(params):
-        cov, _ = _covariance_and_mean(only(params, name), t)
-        sources[name] = np.sqrt(np.clip(np.diag(cov), 0.0, None))
-    total_cov, mean = _covariance_and_mean(params, t)
-    no_bias = params.copy()
-    for name in KNOWN_BIASES:
-        no_bias.set(name, 0.0)
-    _, initial = _covariance_and_mean(only(no_bias, None), t)
+    sources = {
+        name: _sigma(error_covariance(only(params, name), t)) for name in configured_sources(params)
+    }
+    total_cov, initial, bias = _at(params, t)
     return ErrorBudget(
         t=float(t),
         sources=sources,
-        total=np.sqrt(np.clip(np.diag(total_cov), 0.0, None)),
-        known_bias=mean - initial,
+        total=_sigma(total_cov),
+        known_bias=bias,
         initial_errors=initial,
         horizontal=horizontal_accuracy(total_cov[6:8, 6:8]),
     )

@@ -42,6 +42,12 @@ PHI_N, PHI_E, PHI_D, V_N, V_E, V_D, P_N, P_E, P_D = range(9)
 N_INPUTS = 6
 
 
+def known_bias(params: SinsParameters) -> tuple[float, ...]:
+    """The known constant biases, the part of u that is not an FMU input: gyro x y z
+    [rad/s], then accelerometer x y z [m/s^2]."""
+    return params.gyro.bias.as_tuple() + params.accel.bias.as_tuple()
+
+
 @dataclass(frozen=True)
 class LinearSystem:
     """The continuous model for one parameter set.

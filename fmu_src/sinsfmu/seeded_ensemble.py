@@ -20,8 +20,10 @@ import numpy as np
 
 from .discretize import canonical_step
 from .ensemble_normals import normals_for_seeds
+from .model import known_bias
 from .params import SinsParameters
 from .stepper import _HORIZONTAL, _PREDICTED, OUTPUT_NAMES, Stepper, _output_maps
+from .variables import INPUTS, external_errors
 
 CHUNK_STEPS = 256
 """Steps whose normals are drawn at a time (memory: runs x CHUNK_STEPS x states doubles)."""
@@ -67,15 +69,13 @@ def run_seeded_ensemble(
     reference = Stepper(params.with_values(noise_enabled=False, seed=0))
     system = reference.system
     n = system.n_states
-    external = [0.0] * 6
-    for name, value in (inputs or {}).items():
-        sensor, kind, axis = name.split(".")
-        if kind not in ("bias_input", "noise_input") or not math.isfinite(value):
-            raise ValueError(f"{name}: not an FMU input, or not finite ({value!r})")
-        external[(0 if sensor == "gyro" else 3) + "xyz".index(axis)] += float(value)
+    given = dict(inputs or {})
+    unknown = sorted(set(given) - {v.name for v in INPUTS})
+    if unknown or not all(math.isfinite(value) for value in given.values()):
+        raise ValueError(f"inputs must be finite values of FMU inputs, got {given!r}")
+    external = external_errors([float(given.get(v.name, 0.0)) for v in INPUTS])
     reference.set_external(external)
-    known = np.array(params.gyro.bias.as_tuple() + params.accel.bias.as_tuple())
-    u = known + np.array(external)
+    u = np.array(known_bias(params)) + np.array(external)
     h = canonical_step(step)
     transition = reference.cache.get(h).transition
     c, d = _output_maps(system)
@@ -91,7 +91,6 @@ def run_seeded_ensemble(
         position = random_init.size
 
     out = np.empty((runs, recorded.size, len(OUTPUT_NAMES)))
-    next_record = 0
 
     def record(k: int) -> None:
         linear = c @ v[:n] + (d @ u)[:, None]
@@ -99,9 +98,8 @@ def run_seeded_ensemble(
         out[:, k, _HORIZONTAL] = np.hypot(linear[9], linear[10])
         out[:, k, _PREDICTED] = reference.outputs()[_PREDICTED]
 
-    if recorded[0] == 0:
-        record(0)
-        next_record = 1
+    record(0)  # recorded_steps starts at step 0
+    next_record = 1
     block = np.empty((0, n, runs))
     for i in range(1, n_steps + 1):
         j = (i - 1) % CHUNK_STEPS

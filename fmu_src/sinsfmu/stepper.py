@@ -29,7 +29,7 @@ import numpy as np
 
 from .covariance import Covariance
 from .discretize import Discretisation, DiscretisationCache, canonical_step
-from .model import ERROR_STATE_NAMES, LinearSystem, build_system
+from .model import ERROR_STATE_NAMES, LinearSystem, build_system, known_bias
 from .params import SinsParameters
 from .philox import MAX_INDEX, NormalBuffer
 
@@ -126,8 +126,7 @@ class Stepper:
         self.cache = DiscretisationCache(self.system)
         n = self.system.n_states
         self.n_states = n
-        gyro, accel = self.params.gyro.bias, self.params.accel.bias
-        self._known_bias = gyro.as_tuple() + accel.as_tuple()
+        self._known_bias = known_bias(self.params)
         self._external = [0.0] * 6
         # Work vectors v = [z, u, n]: a step is z+ = [Phi Gamma S] v, one product written
         # into the other vector's z, then the two swap (no copy of z per step).
