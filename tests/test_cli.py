@@ -560,6 +560,8 @@ def test_montecarlo_refuses_outputs_and_steps_it_cannot_honour(
     assert "whole number of steps" in capsys.readouterr().err
     assert cli.main([*base, "--step", "0.5", "--out", str(tmp_path / "mc.csv")]) == 1
     assert "must end in .nc" in capsys.readouterr().err
+    assert cli.main([*base, "--step", "0.5", "--record-every", "0"]) == 1  # not the default
+    assert "--record-every must be >= 1, got 0" in capsys.readouterr().err
 
 
 def test_simulate_ends_exactly_at_a_stop_that_is_not_a_whole_number_of_steps(

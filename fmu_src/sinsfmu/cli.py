@@ -78,6 +78,13 @@ def _parameters(
     return resolve_parameters(_preset_name(args), settings, seed), settings.inputs
 
 
+def _check_record_every(k: int) -> int:
+    """``--record-every K`` as given, if it is >= 1; ValueError otherwise."""
+    if k < 1:
+        raise ValueError(f"--record-every must be >= 1, got {k}")
+    return k
+
+
 def _check_output(path: Path | None, option: str, suffix: str | None = None) -> None:
     """Refuse, before a run starts, an output path that cannot be written as typed."""
     if path is None:
@@ -100,8 +107,7 @@ def _cmd_simulate(args: argparse.Namespace) -> int:
     try:
         params, inputs = _parameters(args, args.seed)
         check_run_size(args.stop, args.step, args.yes)
-        if args.record_every < 1:
-            raise ValueError(f"--record-every must be >= 1, got {args.record_every}")
+        _check_record_every(args.record_every)
         _check_output(args.csv, "--csv")
         _check_output(args.plot, "--plot", ".png")
         fmu = ensure_fmu(args.fmu)
@@ -174,9 +180,10 @@ def _cmd_montecarlo(args: argparse.Namespace) -> int:
         if args.fmu and engine != "fmu":
             raise ValueError("--fmu runs the FMU itself: it needs --engine fmu")
         check_whole_steps(args.stop, args.step)
-        every = args.record_every or record_every_for(args.stop, args.step)
-        if every < 1:
-            raise ValueError(f"--record-every must be >= 1, got {args.record_every}")
+        if args.record_every is None:
+            every = record_every_for(args.stop, args.step)
+        else:
+            every = _check_record_every(args.record_every)
         _check_output(args.out, "--out", ".nc")
         _check_output(args.plot, "--plot", ".png")
         if args.out:

@@ -95,8 +95,7 @@ def steps_of(stop: float, step: float) -> int:
     if step > stop:
         raise ValueError(f"the step ({step:g} s) is longer than the stop time ({stop:g} s)")
     ratio = stop / step
-    whole = round(ratio)
-    return whole if abs(ratio - whole) <= 1e-9 * ratio else math.ceil(ratio)
+    return round(ratio) if is_whole_number_of_steps(stop, step) else math.ceil(ratio)
 
 
 def is_whole_number_of_steps(stop: float, step: float) -> bool:
@@ -196,12 +195,9 @@ def write_csv(
         Columns in the variables' display units (deg, deg/h, ...) instead of SI.
     """
     from .display import to_display, unit_label
+    from .seeded_ensemble import recorded_steps
 
-    if record_every < 1:
-        raise ValueError(f"--record-every must be >= 1, got {record_every}")
-    rows = np.arange(0, len(result.time), record_every)
-    if rows[-1] != len(result.time) - 1:
-        rows = np.append(rows, len(result.time) - 1)
+    rows = recorded_steps(len(result.time) - 1, record_every)
     names = list(OUTPUT_NAMES)
     columns = [result.time[rows]]
     header = ["time [s]"]
