@@ -5,6 +5,7 @@ from __future__ import annotations
 
 import json
 import math
+import os
 import subprocess
 import sys
 import types
@@ -216,6 +217,10 @@ def test_simulate_builds_the_default_fmu_when_missing(
     monkeypatch.setattr(simulate, "default_fmu", lambda: target)
     assert simulate.ensure_fmu(None) == target
     assert target.is_file()
+    built = target.stat().st_mtime_ns
+    assert simulate.ensure_fmu(None) == target and target.stat().st_mtime_ns == built  # kept
+    os.utime(target, (0, 0))  # older than the code: built before an upgrade
+    assert simulate.ensure_fmu(None) == target and target.stat().st_mtime_ns > 0
 
 
 def test_progress_callback_gives_the_same_result(

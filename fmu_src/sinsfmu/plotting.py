@@ -89,8 +89,11 @@ def _legend(fig: Any) -> None:
     fig.legend(handles, labels, loc="upper center", ncol=6, fontsize=8, bbox_to_anchor=(0.5, 0.955))
 
 
-def _finish(plt: Any, fig: Any, path: Path | str) -> Path:
-    fig.tight_layout(rect=(0.0, 0.04, 1.0, 0.93))
+def _finish(plt: Any, fig: Any, path: Path | str, top: float = 0.93) -> Path:
+    """Lay out with room for the title and legend above ``top`` (a fraction of the height)
+    and for the caption's lines under the x labels; write the PNG ``path`` as typed."""
+    lines = max(len(t.get_text().splitlines()) for t in fig.texts) if fig.texts else 0
+    fig.tight_layout(rect=(0.0, 0.02 + 0.03 * lines, 1.0, top))
     fig.savefig(path, dpi=100, format="png")
     plt.close(fig)
     return Path(path)
@@ -240,10 +243,7 @@ def plot_comparison(
 ) -> Path:
     """Write :func:`comparison_figure` to the PNG file ``path``."""
     plt, fig = comparison_figure(growths, heading, caption)
-    fig.tight_layout(rect=(0.0, 0.05, 1.0, 0.9))
-    fig.savefig(path, dpi=100, format="png")
-    plt.close(fig)
-    return Path(path)
+    return _finish(plt, fig, path, top=0.9)
 
 
 ALLAN_SHOWN_AS = {"gyro": "gyro.markov_bias_sigma", "accel": "accel.markov_bias_sigma"}
@@ -270,15 +270,6 @@ def _allan_axes(sensors: list[str], heading: str, caption: str) -> tuple[Any, An
     fig.suptitle(heading, fontsize=11)
     fig.text(0.5, 0.01, caption, ha="center", va="bottom", fontsize=8)
     return plt, fig, list(axes[0])
-
-
-def _finish_captioned(plt: Any, fig: Any, path: Path | str) -> Path:
-    """:func:`_finish` with room for a caption of several lines under the x labels."""
-    lines = max(len(t.get_text().splitlines()) for t in fig.texts) if fig.texts else 0
-    fig.tight_layout(rect=(0.0, 0.02 + 0.03 * lines, 1.0, 0.91))
-    fig.savefig(path, dpi=100, format="png")
-    plt.close(fig)
-    return Path(path)
 
 
 def allan_figure(params: SinsParameters, heading: str = "") -> tuple[Any, Any]:
@@ -317,7 +308,7 @@ def allan_figure(params: SinsParameters, heading: str = "") -> tuple[Any, Any]:
 def plot_allan(params: SinsParameters, path: Path | str, heading: str = "") -> Path:
     """Write :func:`allan_figure` of ``params`` to the PNG file ``path``."""
     plt, fig = allan_figure(params, heading)
-    return _finish_captioned(plt, fig, path)
+    return _finish(plt, fig, path, top=0.91)
 
 
 def allan_fit_figure(fits: dict[str, Any], heading: str = "", caption: str = "") -> tuple[Any, Any]:
@@ -364,4 +355,4 @@ def plot_allan_fit(
 ) -> Path:
     """Write :func:`allan_fit_figure` to the PNG file ``path``."""
     plt, fig = allan_fit_figure(fits, heading, caption)
-    return _finish_captioned(plt, fig, path)
+    return _finish(plt, fig, path, top=0.91)

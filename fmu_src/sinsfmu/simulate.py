@@ -46,16 +46,18 @@ def default_fmu() -> Path:
 
 
 def ensure_fmu(path: Path | str | None = None) -> Path:
-    """``path`` if given (it must exist); else ``build/SinsErrors.fmu``, built if missing."""
+    """``path`` if given (it must exist); else ``build/SinsErrors.fmu``, built if missing or
+    older than the package's code (an FMU built before an upgrade has another interface)."""
     if path is not None:
         fmu = Path(path)
         if not fmu.exists():
             raise FileNotFoundError(f"no FMU at {fmu}")
         return fmu
-    fmu = default_fmu()
-    if not fmu.exists():
-        from .build import build_fmu
+    from .build import PACKAGE_DIR, build_fmu
 
+    fmu = default_fmu()
+    newest = max(p.stat().st_mtime for p in PACKAGE_DIR.glob("*.py"))
+    if not fmu.exists() or fmu.stat().st_mtime < newest:
         print(f"building {fmu}", file=sys.stderr)
         fmu = build_fmu(fmu)
     return fmu
