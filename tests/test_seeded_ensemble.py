@@ -45,8 +45,13 @@ def test_keyed_normals_are_each_seeds_stream() -> None:
 
 
 def test_native_normals_are_the_numpy_stream_to_the_last_bits() -> None:
-    if ensemble_normals.backend() != "native":
+    from sinsfmu.native_build import NativeBuildError, compiler
+
+    try:
+        compiler()
+    except NativeBuildError:
         pytest.skip("no C compiler here: the ensemble uses the numpy generator")
+    assert ensemble_normals.backend() == "native"  # a compiler is here: it must be used
     seeds = np.arange(5, 45, dtype=np.uint64)
     native = ensemble_normals.normals_for_seeds(seeds, 13, 5000)
     np.testing.assert_allclose(native, keyed_normals(seeds, 13, 5000), rtol=0, atol=1e-14)

@@ -4,7 +4,7 @@ The seeded ensemble (:mod:`sinsfmu.seeded_ensemble`) draws, for every run, the n
 the FMU's own stream (Philox4x64-10 keyed by the run's seed, Box-Muller, DESIGN 3.5), so
 each run of a study is the FMU's run of that seed. Two generators give that stream:
 
-- native: the native FMUs' C core (``fmu_src/native``, with
+- native: the native FMUs' normal stream (``fmu_src/native/sins_philox.c``, with
   ``sins_ensemble_normals.c``), compiled once with the machine's compiler into a shared
   library in the user's cache (``$XDG_CACHE_HOME/sinsfmu``, keyed by a checksum of the
   sources) and called through ctypes: a few ns per normal;
@@ -29,7 +29,9 @@ import numpy as np
 from .philox import keyed_normals
 
 ENVIRONMENT = "SINSFMU_NORMALS"
-EXPORT_SOURCE = "sins_ensemble_normals.c"
+SOURCES = ("sins_philox.c", "sins_ensemble_normals.c")
+"""The C files of the library: the FMUs' normal stream and its many-seed entry point."""
+HEADERS = ("sins_philox.h",)
 
 
 def _cache_dir() -> Path:
@@ -38,9 +40,9 @@ def _cache_dir() -> Path:
 
 
 def _sources() -> list[Path]:
-    from .native_build import CORE_SOURCES, NATIVE_DIR
+    from .native_build import NATIVE_DIR
 
-    return [NATIVE_DIR / name for name in (*CORE_SOURCES, EXPORT_SOURCE)]
+    return [NATIVE_DIR / name for name in SOURCES]
 
 
 def native_library_path() -> Path:
@@ -48,7 +50,7 @@ def native_library_path() -> Path:
     from .native_build import NATIVE_DIR
 
     checksum = 0
-    for path in sorted([*_sources(), *NATIVE_DIR.glob("*.h")]):
+    for path in [*_sources(), *(NATIVE_DIR / name for name in HEADERS)]:
         checksum = zlib.crc32(path.read_bytes(), checksum)
     return _cache_dir() / f"sins_ensemble_normals-{checksum:08x}.so"
 
