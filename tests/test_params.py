@@ -38,7 +38,7 @@ from sinsfmu.units import to_si
         ("earth.radius", 1e-300, "got 1e-300"),
         ("earth.g", -9.81, "[0.1, 100] m/s2"),
         ("earth.rate", -1.0, "[0, 0.001] rad/s"),
-        ("mode", 3, "one of 1 = schuler, 2 = earth_rate, got 3"),
+        ("mode", 4, "one of 1 = schuler, 2 = earth_rate, 3 = moving, got 4"),
         ("vertical_channel", 7, "one of 0 = integrate, 1 = inertial, 2 = aided"),
         ("seed", -1, "an integer in 0 .. 2147483647, got -1"),
         ("seed", 2**31, "0 .. 2147483647"),
@@ -70,7 +70,7 @@ def test_every_number_has_a_declared_range_with_a_reason() -> None:
 @pytest.mark.parametrize("spec", [s for s in PARAMETER_SPECS if s.type != "Boolean"], ids=str)
 def test_range_bounds_run_with_finite_outputs(spec: ParameterSpec) -> None:
     """At either end of its range (every source on), a parameter gives finite P and outputs
-    over a 3 h run, small and large steps alike, in both modes."""
+    over a 3 h run, small and large steps alike, in all three modes (mode 3 at rest)."""
     base = {
         "gyro.turn_on_bias_sigma": 1e-4,
         "gyro.markov_bias_sigma": 1e-4,
@@ -78,10 +78,20 @@ def test_range_bounds_run_with_finite_outputs(spec: ParameterSpec) -> None:
         "accel.turn_on_bias_sigma": 1e-3,
         "accel.markov_bias_sigma": 1e-3,
         "accel.random_walk": 1e-5,
+        "gyro.scale_factor_sigma": 1e-3,
+        "gyro.misalignment_sigma": 1e-3,
+        "gyro.g_sensitivity_sigma": 1e-5,
+        "accel.scale_factor_sigma": 1e-3,
+        "accel.misalignment_sigma": 1e-3,
+        "init.attitude_sigma.north": 1e-3,
+        "init.velocity_sigma.east": 0.1,
+        "init.position_sigma.down": 1.0,
     }
-    for mode in (1, 2):
+    for mode in (1, 2, 3):
         for bound in (spec.low, spec.high):
             assert bound is not None
+            if spec.name == "earth.model" and bound and mode == 1:
+                continue  # refused: tested in test_wgs84_needs_earth_rate_or_moving
             values = {**base, "mode": mode, spec.name: bound}
             if spec.name == "latitude" and mode == 2:
                 values["latitude"] = math.nextafter(bound, 0.0) if bound else bound
@@ -110,7 +120,7 @@ def test_defaults_are_valid_and_flat_names_round_trip() -> None:
     params = SinsParameters()
     validate(params)
     names = parameter_names()
-    assert len(names) == len(set(names)) == 33
+    assert len(names) == len(set(names)) == len(PARAMETER_SPECS) == 75
     assert SinsParameters.from_flat(params.flat()) == params
 
 
@@ -130,3 +140,11 @@ def test_datasheet_units() -> None:
     assert to_si("3") == 3.0
     with pytest.raises(ValueError, match="deg/h"):
         to_si("2 deg/hh")
+
+
+def test_wgs84_needs_earth_rate_or_moving() -> None:
+    """The Schuler model is the paper's sphere: WGS-84 with mode 1 is refused, by name."""
+    with pytest.raises(ValueError, match=r"earth\.model must be 0 \(sphere\) in mode 1"):
+        validate(SinsParameters.from_flat({"mode": 1, "earth.model": 1}))
+    validate(SinsParameters.from_flat({"mode": 2, "earth.model": 1}))
+    validate(SinsParameters.from_flat({"mode": 3, "earth.model": 1}))

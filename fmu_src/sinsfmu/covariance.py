@@ -26,6 +26,22 @@ OPERATOR_CACHE = 8
 """Step sizes whose block operators are kept (each holds 2 x BLOCK n x n matrices)."""
 
 
+StepKey = float | tuple[float, ...]
+"""What identifies one step's (Phi, Qd): the step size [s], or a tuple starting with it
+(mode 3 adds the truth the step was taken at). Blocks run while the key repeats."""
+
+
+def _key(value: Any) -> StepKey | None:
+    """A key as JSON holds it (null, a number or a list) back as a key."""
+    if value is None:
+        return None
+    if isinstance(value, (list, tuple)):
+        if not value:
+            raise ValueError("empty step key")
+        return tuple(float(x) for x in value)
+    return float(value)
+
+
 class BlockOperators:
     """``A_j = Phi^j`` and ``Q_j`` for j = 1 .. size, for one step size.
 
@@ -71,7 +87,7 @@ class Covariance:
         self.rows = np.asarray(rows, dtype=np.intp)
         self.block = int(block)
         m = self.rows.size
-        self._ops: dict[float, BlockOperators] = {}
+        self._ops: dict[StepKey, BlockOperators] = {}
         self._rows_tmp = np.empty((self.block, m, self.n))
         self._sigma_stack = np.empty((self.block, m))
         self._sigma_base = np.empty(m)
@@ -80,9 +96,9 @@ class Covariance:
     def reset(self, p0: np.ndarray) -> None:
         """Start again from ``p0``."""
         self._base = np.array(p0, dtype=float)
-        self._block_step: float | None = None  # step size of the running block
+        self._block_step: StepKey | None = None  # step key of the running block
         self._offset = 0  # steps taken in the running block (0: P is the base)
-        self._last_step: float | None = None
+        self._last_step: StepKey | None = None
         self._refresh_base_sigma()
         self.sigma = self._sigma_base
 
@@ -90,7 +106,7 @@ class Covariance:
         diag = self._base[self.rows, self.rows]
         np.sqrt(np.abs(diag), out=self._sigma_base)
 
-    def _operators(self, h: float, phi: np.ndarray, qd: np.ndarray) -> BlockOperators:
+    def _operators(self, h: StepKey, phi: np.ndarray, qd: np.ndarray) -> BlockOperators:
         ops = self._ops.get(h)
         if ops is None:
             if len(self._ops) >= OPERATOR_CACHE:
@@ -98,7 +114,7 @@ class Covariance:
             ops = self._ops[h] = BlockOperators(phi, qd, self.rows, self.block)
         return ops
 
-    def _start_block(self, h: float, ops: BlockOperators) -> None:
+    def _start_block(self, h: StepKey, ops: BlockOperators) -> None:
         np.matmul(ops.a_rows, self._base, out=self._rows_tmp)
         variances = np.einsum("bij,bij->bi", self._rows_tmp, ops.a_rows)
         variances += ops.q_diag
@@ -106,8 +122,9 @@ class Covariance:
         np.sqrt(np.abs(variances), out=self._sigma_stack)
         self._block_step, self._block_ops = h, ops
 
-    def step(self, h: float, phi: np.ndarray, qd: np.ndarray) -> None:
-        """Advance P by one step of ``h`` [s] with that step's ``phi`` and ``qd``."""
+    def step(self, h: StepKey, phi: np.ndarray, qd: np.ndarray) -> None:
+        """Advance P by one step with ``phi`` and ``qd``; ``h`` is the step's key (its size
+        [s], or a tuple that also names the truth it was taken at)."""
         if h == self._block_step and self._offset < self.block:
             self._offset += 1
         elif h == self._last_step and self.block > 1:
@@ -138,9 +155,9 @@ class Covariance:
         """What determines every later P: the block origin, its step size and offset."""
         return {
             "origin": self._base.tolist(),
-            "block_step": self._block_step,
+            "block_step": _as_json(self._block_step),
             "offset": self._offset,
-            "last_step": self._last_step,
+            "last_step": _as_json(self._last_step),
         }
 
     def set_state(self, state: dict[str, Any], operators: Any = None) -> None:
@@ -153,11 +170,13 @@ class Covariance:
             block_step = state["block_step"]
             offset = int(state["offset"])
             last_step = state["last_step"]
-            block_step = None if block_step is None else float(block_step)
-            last_step = None if last_step is None else float(last_step)
+            block_step = _key(block_step)
+            last_step = _key(last_step)
         except (KeyError, TypeError, ValueError) as exc:
             raise ValueError(f"malformed covariance state: {exc}") from None
-        steps = [h for h in (block_step, last_step) if h is not None]
+        steps = [
+            h[0] if isinstance(h, tuple) else h for h in (block_step, last_step) if h is not None
+        ]
         if (
             origin.shape != (self.n, self.n)
             or not np.isfinite(origin).all()
@@ -175,3 +194,7 @@ class Covariance:
             phi, qd = operators(block_step)
             self._start_block(block_step, self._operators(block_step, phi, qd))
         self.sigma = self._sigma_stack[offset - 1] if offset else self._sigma_base
+
+
+def _as_json(key: StepKey | None) -> Any:
+    return list(key) if isinstance(key, tuple) else key

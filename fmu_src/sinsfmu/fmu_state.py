@@ -4,7 +4,7 @@ Layout of a blob (integers unsigned 32-bit little-endian)::
 
     offset  size  content
     0       20    STATE_MAGIC, b"SinsErrors-FMUstate\\n"
-    20      4     format version, STATE_VERSION (2)
+    20      4     format version, STATE_VERSION (3)
     24      4     payload length n in bytes
     28      4     CRC-32 of the payload (binascii.crc32)
     32      n     payload: a UTF-8 JSON object, data only
@@ -14,20 +14,22 @@ the checksum (CRC-32 catches every error burst up to 32 bits), a truncated or ex
 fails the length. The payload is parsed with NaN/Infinity literals and duplicate keys
 refused, and then every value is checked (:func:`check_payload`) before the FMU uses any.
 
-Payload keys (version 2):
+Payload keys (version 3):
 
 - ``format``: ``"SinsErrors"``.
 - ``phase``: the FMI life-cycle state it was saved in, one of :data:`PHASES`.
 - ``parameters``: ``{variable name: value}`` for every parameter (Real, Integer, Boolean).
-- ``inputs``: the 12 input values in variable-table order.
+- ``inputs``: the 26 input values in variable-table order (12 sensor error inputs, then
+  the 14 ``truth.*`` inputs).
 - ``failure``: null, or the message of a failed initialisation (the instance then steps
   no more) as text.
 - ``stepper``: null (not initialised) or :meth:`sinsfmu.stepper.Stepper.get_state`: ``time``
   [s], ``steps``, the state ``x``, its covariance ``P`` (redundant: it must equal what the
   ``covariance`` entry rebuilds, bit for bit), ``covariance`` (the covariance block's
-  ``origin`` matrix, ``block_step`` and ``last_step`` [s], ``offset`` in the block),
-  ``external_input`` (6 sensor error inputs), ``normal_position`` (the Philox stream's
-  position) and ``state_names``.
+  ``origin`` matrix, ``block_step`` and ``last_step``: the step size [s], or in mode 3 a
+  list of the step size and the 14 truth values it was taken at; ``offset`` in the block),
+  ``external_input`` (6 sensor error inputs), ``truth`` (the 14 truth values the model is
+  at), ``normal_position`` (the Philox stream's position) and ``state_names``.
 
 Value checks: every number in ``stepper`` finite with magnitude <= :data:`MAX_MAGNITUDE`,
 counts integers in range (``steps``, ``normal_position`` below the stream's length,
@@ -40,8 +42,8 @@ A state holding a non-finite parameter or input (a master may set one; initialis
 the next step then fails) has no blob: it serializes to a payload ``{"format":
 "SinsErrors-unserializable", "reason": text}``, which restoring refuses with that text.
 
-Version 1 (0.1.0: the magic followed directly by the JSON, no length nor checksum) is
-refused with a message naming the version.
+Version 1 (0.1.0: the magic followed directly by the JSON, no length nor checksum) and
+version 2 (before mode 3: no truth) are refused with a message naming the version.
 """
 
 from __future__ import annotations
@@ -53,8 +55,10 @@ import struct
 from collections.abc import Iterator, Sequence
 from typing import Any
 
+from .truth import N_TRUTH
+
 STATE_MAGIC = b"SinsErrors-FMUstate\n"
-STATE_VERSION = 2
+STATE_VERSION = 3
 _HEADER = struct.Struct("<III")  # version, payload length, CRC-32
 HEADER_SIZE = len(STATE_MAGIC) + _HEADER.size
 PAYLOAD_FORMAT = "SinsErrors"
@@ -154,6 +158,15 @@ def _step_size(value: Any, name: str) -> None:
         raise ValueError(f"{name} must be null or a step size in (0, {MAX_MAGNITUDE:g}] s")
 
 
+def _step_key(value: Any, name: str) -> None:
+    """A covariance block's key: a step size, or in mode 3 [step size, 14 truth values]."""
+    if isinstance(value, list):
+        _vector(value, name, 1 + N_TRUTH)
+        _step_size(value[0], f"{name}[0]")
+    else:
+        _step_size(value, name)
+
+
 def _vector(value: Any, name: str, size: int) -> list[float]:
     if not isinstance(value, list) or len(value) != size or not all(map(_is_number, value)):
         raise ValueError(f"{name} must be a list of {size} numbers")
@@ -201,8 +214,9 @@ def check_stepper_state(state: Any, state_names: Sequence[str], block: int, max_
         raise ValueError("stepper.covariance is not an object")
     _covariance_matrix(covariance.get("origin"), "stepper.covariance.origin", n)
     offset = _count(covariance.get("offset"), "stepper.covariance.offset", block + 1)
-    _step_size(covariance.get("block_step"), "stepper.covariance.block_step")
-    _step_size(covariance.get("last_step"), "stepper.covariance.last_step")
+    _vector(state.get("truth"), "stepper.truth", N_TRUTH)
+    _step_key(covariance.get("block_step"), "stepper.covariance.block_step")
+    _step_key(covariance.get("last_step"), "stepper.covariance.last_step")
     if (offset > 0) != (covariance.get("block_step") is not None):
         raise ValueError("stepper.covariance: an offset in a block needs its block_step")
 

@@ -19,11 +19,23 @@ from __future__ import annotations
 
 import math
 from dataclasses import dataclass
+from typing import Any
 
 import numpy as np
 
-from .params import EARTH_RATE, VERTICAL_AIDED, VERTICAL_INERTIAL, SinsParameters, validate
-from .sensors import SensorState, sensor_states
+from . import earth
+from .earth import EarthModel
+from .motion import euler_error_matrix, moving_navigation_matrix
+from .params import (
+    EARTH_RATE,
+    MOVING,
+    VERTICAL_AIDED,
+    VERTICAL_INERTIAL,
+    SinsParameters,
+    validate,
+)
+from .sensors import SensorState, motion_matrices, motion_states, sensor_states
+from .truth import ANGULAR_RATE, N_TRUTH, SPECIFIC_FORCE, TRUTH_START, body_to_ned, rest_truth
 
 ERROR_STATE_NAMES = (
     "attitude_error.north",
@@ -62,7 +74,13 @@ class LinearSystem:
         when the state is held at zero (vertical channel aided).
     sensor_states : the bias states, in order; they occupy z[n_error:].
     initial_mean : (n,) mean of z at t = 0 (the deterministic initial errors).
-    initial_sigma : (n,) standard deviation of z at t = 0 (turn-on and Markov biases).
+    initial_sigma : (n,) standard deviation of z at t = 0 (initial uncertainty, turn-on
+        and Markov biases, random motion-dependent constants).
+    error_gain : (6, n) body sensor errors (gyro x y z [rad/s], accel x y z [m/s^2]) per
+        unit of each state (zero for the navigation errors), at the truth.
+    known_motion : (6,) the known motion-dependent sensor errors at the truth (known scale
+        factor, misalignment, g-sensitivity), added to u.
+    euler_jacobian : (3, 3) Euler-angle errors (roll, pitch, heading) per phi N, E, D.
     """
 
     F: np.ndarray
@@ -73,6 +91,9 @@ class LinearSystem:
     sensor_states: tuple[SensorState, ...]
     initial_mean: np.ndarray
     initial_sigma: np.ndarray
+    error_gain: np.ndarray
+    known_motion: np.ndarray
+    euler_jacobian: np.ndarray
 
     @property
     def n_states(self) -> int:
@@ -88,8 +109,16 @@ class LinearSystem:
         return self.G @ self.G.T
 
     def initial_covariance(self) -> np.ndarray:
-        """P at t = 0: independent turn-on and Markov biases, exact initial errors."""
+        """P at t = 0: independent initial errors, turn-on and Markov biases and random
+        constants."""
         return np.diag(self.initial_sigma**2)
+
+    def initial_draw_order(self) -> np.ndarray:
+        """Indices of the states drawn at reset, in draw order (DESIGN 3.5, 6.2): the sensor
+        states with a sigma at t = 0 in state order, then the navigation errors with an
+        initial sigma (attitude, velocity, position; N E D)."""
+        drawn = np.flatnonzero(self.initial_sigma > 0.0)
+        return np.concatenate([drawn[drawn >= self.n_error], drawn[drawn < self.n_error]])
 
 
 def navigation_matrix(params: SinsParameters) -> np.ndarray:
@@ -128,81 +157,170 @@ def navigation_matrix(params: SinsParameters) -> np.ndarray:
     return f
 
 
-def build_system(params: SinsParameters, *, check: bool = True) -> LinearSystem:
+def parked_truth(params: SinsParameters) -> tuple[float, ...]:
+    """The truth of modes 1 and 2: at rest, level, north-facing at ``latitude`` and height 0,
+    sensing gravity and the Earth rate (what scale-factor and misalignment errors act on)."""
+    earth = earth_model(params)
+    lat = float(params.latitude)
+    return rest_truth(lat, earth.gravity(lat, 0.0), earth.rate)
+
+
+def earth_model(params: SinsParameters) -> EarthModel:
+    """The run's Earth (:mod:`sinsfmu.earth`)."""
+    e = params.earth
+    return EarthModel(int(e.model), float(e.radius), float(e.g), float(e.rate))
+
+
+def truth_vector(params: SinsParameters, truth: Any = None) -> np.ndarray:
+    """The truth the model is built at: ``truth`` in mode 3 (the inputs' start values when
+    None), the parked truth in modes 1 and 2 (``truth`` ignored)."""
+    if params.mode != MOVING:
+        return np.array(parked_truth(params))
+    return np.array(TRUTH_START if truth is None else truth, dtype=float).reshape(N_TRUTH)
+
+
+def build_system(params: SinsParameters, truth: Any = None, *, check: bool = True) -> LinearSystem:
     """Build ``dz/dt = F z + B u + G w`` for the states the parameters actually use.
 
     Parameters
     ----------
     params
         The run's parameters (SI units).
+    truth
+        Mode 3 only: the truth vector (:data:`sinsfmu.truth.TRUTH_INPUT_NAMES` order, SI)
+        held over the step; None gives the inputs' start values (at rest).
     check
         Validate the parameters first (``ValueError`` naming the bad one).
     """
     if check:
         validate(params)
-    kept = [
-        i for i in range(9) if not (params.vertical_channel == VERTICAL_AIDED and i in (V_D, P_D))
-    ]
+    return assemble(structure(params), params, truth_vector(params, truth))
+
+
+@dataclass(frozen=True)
+class Structure:
+    """What does not depend on the truth: the states, their order, decays and noise."""
+
+    kept: np.ndarray
+    error_index: np.ndarray
+    states: tuple[SensorState, ...]
+    names: tuple[str, ...]
+    initial_mean: np.ndarray
+    initial_sigma: np.ndarray
+    known_motion: tuple[np.ndarray, np.ndarray, np.ndarray]
+    earth: EarthModel
+
+
+def structure(params: SinsParameters) -> Structure:
+    """The truth-independent part of :func:`build_system`."""
+    kept = np.array(
+        [i for i in range(9) if not (params.vertical_channel == VERTICAL_AIDED and i in (V_D, P_D))]
+    )
     error_index = np.full(9, -1, dtype=np.intp)
     error_index[kept] = np.arange(len(kept))
     n_err = len(kept)
-    biases = sensor_states(params)
-    n = n_err + len(biases)
-
-    F = np.zeros((n, n))
-    F[:n_err, :n_err] = navigation_matrix(params)[np.ix_(kept, kept)]
-    B = np.zeros((n, N_INPUTS))
-    noise_columns: list[np.ndarray] = []
-
-    def error_row(sensor: str, axis: int) -> int:
-        return int(error_index[(PHI_N if sensor == "gyro" else V_N) + axis])
-
-    def coupling(sensor: str) -> float:
-        return -1.0 if sensor == "gyro" else 1.0
-
-    for sensor, offset in (("gyro", 0), ("accel", 3)):
-        white = float(getattr(params, sensor).white_noise)
-        for axis in range(3):
-            row = error_row(sensor, axis)
-            if row < 0:
-                continue
-            B[row, offset + axis] = coupling(sensor)
-            if white > 0.0:
-                column = np.zeros(n)
-                column[row] = coupling(sensor) * white
-                noise_columns.append(column)
-
-    initial_sigma = np.zeros(n)
-    for j, state in enumerate(biases):
-        index = n_err + j
-        row = error_row(state.sensor, state.axis)
-        if row >= 0:
-            F[row, index] = coupling(state.sensor)
-        F[index, index] = -state.decay_rate
-        initial_sigma[index] = state.initial_sigma
-        if state.drive_density > 0.0:
-            column = np.zeros(n)
-            column[index] = state.drive_density
-            noise_columns.append(column)
-
-    G = np.column_stack(noise_columns) if noise_columns else np.zeros((n, 0))
-    initial_mean = np.zeros(n)
+    states = tuple(sensor_states(params) + motion_states(params))
+    n = n_err + len(states)
     init = params.init
-    initial_nav = (
+    nav_mean = (
         init.attitude_error.as_tuple()
         + init.velocity_error.as_tuple()
         + init.position_error.as_tuple()
     )
-    for i in kept:
-        initial_mean[error_index[i]] = float(initial_nav[i])
-    names = tuple(ERROR_STATE_NAMES[i] for i in kept) + tuple(s.name for s in biases)
+    nav_sigma = (
+        init.attitude_sigma.as_tuple()
+        + init.velocity_sigma.as_tuple()
+        + init.position_sigma.as_tuple()
+    )
+    initial_mean = np.zeros(n)
+    initial_sigma = np.zeros(n)
+    initial_mean[:n_err] = np.array(nav_mean, dtype=float)[kept]
+    initial_sigma[:n_err] = np.array(nav_sigma, dtype=float)[kept]
+    initial_sigma[n_err:] = [s.initial_sigma for s in states]
+    names = tuple(ERROR_STATE_NAMES[i] for i in kept) + tuple(s.name for s in states)
+    return Structure(
+        kept,
+        error_index,
+        states,
+        names,
+        initial_mean,
+        initial_sigma,
+        motion_matrices(params),
+        earth_model(params),
+    )
+
+
+def sensor_input_matrix(attitude: tuple[float, float, float]) -> np.ndarray:
+    """The 9x6 map from body sensor errors (gyro x y z [rad/s], accel x y z [m/s^2]) into
+    the nine navigation-error rates: ``-C_b^n`` into phi, ``+C_b^n`` into dv."""
+    c = body_to_ned(*attitude)
+    out = np.zeros((9, N_INPUTS))
+    out[PHI_N : PHI_N + 3, 0:3] = -c
+    out[V_N : V_N + 3, 3:6] = c
+    return out
+
+
+def assemble(s: Structure, params: SinsParameters, truth: np.ndarray) -> LinearSystem:
+    """F, B, G and the output maps of the structure ``s`` at ``truth`` (14 values, SI)."""
+    kept, n_err = s.kept, s.kept.size
+    n = n_err + len(s.states)
+    rate = truth[ANGULAR_RATE]
+    force = truth[SPECIFIC_FORCE]
+    attitude = (float(truth[5]), float(truth[6]), float(truth[7]))
+
+    if params.mode == MOVING or (params.mode == EARTH_RATE and params.earth.model != earth.SPHERE):
+        gravity_feedback = params.vertical_channel == VERTICAL_INERTIAL
+        nav = moving_navigation_matrix(s.earth, truth, gravity_feedback)
+    else:
+        nav = navigation_matrix(params)
+    # error_gain: body sensor errors (gyro x y z, accel x y z) per unit of each state
+    error_gain = np.zeros((N_INPUTS, n))
+    for j, state in enumerate(s.states):
+        row = state.axis + (0 if state.sensor == "gyro" else 3)
+        if state.sensed == "bias":
+            error_gain[row, n_err + j] = 1.0
+        else:
+            sensed = rate if state.sensed == "rate" else force
+            error_gain[row, n_err + j] = float(sensed[state.input_axis])
+    into_nav = sensor_input_matrix(attitude)[kept]
+
+    F = np.zeros((n, n))
+    F[:n_err, :n_err] = nav[np.ix_(kept, kept)]
+    F[:n_err, n_err:] = into_nav @ error_gain[:, n_err:]
+    for j, state in enumerate(s.states):
+        F[n_err + j, n_err + j] = -state.decay_rate
+    B = np.zeros((n, N_INPUTS))
+    B[:n_err] = into_nav
+
+    noise_columns: list[np.ndarray] = []
+    for sensor, offset in (("gyro", 0), ("accel", 3)):
+        white = float(getattr(params, sensor).white_noise)
+        if white > 0.0:
+            for axis in range(3):
+                column = np.zeros(n)
+                column[:n_err] = into_nav[:, offset + axis] * white
+                if column.any():
+                    noise_columns.append(column)
+    for j, state in enumerate(s.states):
+        if state.drive_density > 0.0:
+            column = np.zeros(n)
+            column[n_err + j] = state.drive_density
+            noise_columns.append(column)
+    G = np.column_stack(noise_columns) if noise_columns else np.zeros((n, 0))
+
+    k_g, g_g, k_a = s.known_motion
+    known_motion = np.concatenate([k_g @ rate + g_g @ force, k_a @ force])
+    euler = euler_error_matrix(*attitude) if params.mode == MOVING else -np.eye(3)
     return LinearSystem(
         F=F,
         B=B,
         G=G,
-        state_names=names,
-        error_index=error_index,
-        sensor_states=tuple(biases),
-        initial_mean=initial_mean,
-        initial_sigma=initial_sigma,
+        state_names=s.names,
+        error_index=s.error_index,
+        sensor_states=s.states,
+        initial_mean=s.initial_mean,
+        initial_sigma=s.initial_sigma,
+        error_gain=error_gain,
+        known_motion=known_motion,
+        euler_jacobian=euler,
     )

@@ -27,7 +27,9 @@ SCHULER = 1
 """``mode`` value: the paper's decoupled Schuler channels, no Earth rate."""
 EARTH_RATE = 2
 """``mode`` value: Earth-rate and Coriolis coupling at ``latitude``."""
-MODES = {SCHULER: "schuler", EARTH_RATE: "earth_rate"}
+MOVING = 3
+"""``mode`` value: the full error model along the true trajectory of the ``truth.*`` inputs."""
+MODES = {SCHULER: "schuler", EARTH_RATE: "earth_rate", MOVING: "moving"}
 
 VERTICAL_INTEGRATE = 0
 """``vertical_channel``: da_z integrated twice, no gravity feedback."""
@@ -111,6 +113,42 @@ class Axes:
 
     def as_tuple(self) -> tuple[float, float, float]:
         return (self.x, self.y, self.z)
+
+
+@dataclass
+class OffAxes:
+    """The six off-diagonal elements of a sensor's 3x3 misalignment matrix: ``xy`` is axis
+    x's sensitivity to a rate or force along y."""
+
+    xy: float = 0.0
+    xz: float = 0.0
+    yx: float = 0.0
+    yz: float = 0.0
+    zx: float = 0.0
+    zy: float = 0.0
+
+    def as_tuple(self) -> tuple[float, ...]:
+        return (self.xy, self.xz, self.yx, self.yz, self.zx, self.zy)
+
+
+@dataclass
+class AxesMatrix:
+    """A full 3x3 sensor matrix, element ``ij`` = axis i's sensitivity to input along j."""
+
+    xx: float = 0.0
+    xy: float = 0.0
+    xz: float = 0.0
+    yx: float = 0.0
+    yy: float = 0.0
+    yz: float = 0.0
+    zx: float = 0.0
+    zy: float = 0.0
+    zz: float = 0.0
+
+    def as_tuple(self) -> tuple[float, ...]:
+        return (
+            self.xx, self.xy, self.xz, self.yx, self.yy, self.yz, self.zx, self.zy, self.zz
+        )  # fmt: skip
 
 
 @dataclass
@@ -215,6 +253,62 @@ class GyroErrors:
         high=1.0,
         why="+-57 deg/s, as turn_on_bias_sigma",
     )
+    scale_factor: Axes = per_axis(
+        Axes,
+        "Gyro known scale-factor error, axis {axis_word} [1]",
+        unit="1",
+        display="ppm",
+        low=-0.1,
+        high=0.1,
+        why="+-10 % (100000 ppm): a linear error model is meaningless beyond that",
+    )
+    scale_factor_sigma: float = parameter(
+        0.0,
+        "Gyro scale-factor error 1-sigma, random constant per run and axis [1]",
+        unit="1",
+        display="ppm",
+        low=0.0,
+        high=0.1,
+        why="as scale_factor",
+    )
+    misalignment: OffAxes = per_axis(
+        OffAxes,
+        "Gyro known misalignment {axis}: axis {axis[0]}'s sensitivity to input along "
+        "{axis[1]} [rad]",
+        unit="rad",
+        display="mrad",
+        low=-0.1,
+        high=0.1,
+        why="+-0.1 rad (5.7 deg): a small-angle model is meaningless beyond that",
+    )
+    misalignment_sigma: float = parameter(
+        0.0,
+        "Gyro misalignment 1-sigma, random constant per run and element [rad]",
+        unit="rad",
+        display="mrad",
+        low=0.0,
+        high=0.1,
+        why="as misalignment",
+    )
+    g_sensitivity: AxesMatrix = per_axis(
+        AxesMatrix,
+        "Gyro known g-sensitivity {axis}: axis {axis[0]}'s rate error per specific force "
+        "along {axis[1]} [rad/s/(m/s2)]",
+        unit="rad/s/(m/s2)",
+        display="(deg/h)/g",
+        low=-0.01,
+        high=0.01,
+        why="0.01 rad/s per m/s2 = 20000 (deg/h)/g, 100x a poor MEMS gyro",
+    )
+    g_sensitivity_sigma: float = parameter(
+        0.0,
+        "Gyro g-sensitivity 1-sigma, random constant per run and element [rad/s/(m/s2)]",
+        unit="rad/s/(m/s2)",
+        display="(deg/h)/g",
+        low=0.0,
+        high=0.01,
+        why="as g_sensitivity",
+    )
 
     @property
     def white_noise(self) -> float:
@@ -296,6 +390,43 @@ class AccelErrors:
         high=10.0,
         why="+-1 g, as turn_on_bias_sigma",
     )
+    scale_factor: Axes = per_axis(
+        Axes,
+        "Accelerometer known scale-factor error, axis {axis_word} [1]",
+        unit="1",
+        display="ppm",
+        low=-0.1,
+        high=0.1,
+        why="+-10 % (100000 ppm): a linear error model is meaningless beyond that",
+    )
+    scale_factor_sigma: float = parameter(
+        0.0,
+        "Accelerometer scale-factor error 1-sigma, random constant per run and axis [1]",
+        unit="1",
+        display="ppm",
+        low=0.0,
+        high=0.1,
+        why="as scale_factor",
+    )
+    misalignment: OffAxes = per_axis(
+        OffAxes,
+        "Accelerometer known misalignment {axis}: axis {axis[0]}'s sensitivity to input along "
+        "{axis[1]} [rad]",
+        unit="rad",
+        display="mrad",
+        low=-0.1,
+        high=0.1,
+        why="+-0.1 rad (5.7 deg): a small-angle model is meaningless beyond that",
+    )
+    misalignment_sigma: float = parameter(
+        0.0,
+        "Accelerometer misalignment 1-sigma, random constant per run and element [rad]",
+        unit="rad",
+        display="mrad",
+        low=0.0,
+        high=0.1,
+        why="as misalignment",
+    )
 
     @property
     def white_noise(self) -> float:
@@ -308,7 +439,8 @@ _ATTITUDE_WHY = "the phi-angle model is linear in small angles; 1 rad is far bey
 
 @dataclass
 class InitialErrors:
-    """Deterministic errors at t = 0: attitude phi [rad], velocity [m/s], position [m]."""
+    """Errors at t = 0: known attitude phi [rad], velocity [m/s], position [m] errors, and
+    the 1-sigma of the random part drawn around them per run (the initial covariance)."""
 
     attitude_error: NED = per_axis(
         NED,
@@ -335,11 +467,45 @@ class InitialErrors:
         high=1e7,
         why="10000 km: a quarter of the Earth's circumference",
     )
+    attitude_sigma: NED = per_axis(
+        NED,
+        "Initial attitude uncertainty 1-sigma (alignment), {axis} [rad]",
+        unit="rad",
+        display="deg",
+        low=0.0,
+        high=1.0,
+        why=_ATTITUDE_WHY,
+    )
+    velocity_sigma: NED = per_axis(
+        NED,
+        "Initial velocity uncertainty 1-sigma, {axis} [m/s]",
+        unit="m/s",
+        low=0.0,
+        high=1e4,
+        why="as velocity_error",
+    )
+    position_sigma: NED = per_axis(
+        NED,
+        "Initial position uncertainty 1-sigma, {axis} [m]",
+        unit="m",
+        low=0.0,
+        high=1e7,
+        why="as position_error",
+    )
 
 
 @dataclass
 class Earth:
-    """Earth constants: gravity ``g`` [m/s^2], ``radius`` [m], rotation ``rate`` [rad/s]."""
+    """Earth constants: gravity ``g`` [m/s^2], ``radius`` [m], rotation ``rate`` [rad/s], and
+    the ``model`` (sphere or WGS-84, :mod:`sinsfmu.earth`)."""
+
+    model: int = parameter(
+        0,
+        "Earth model: 0 = sphere (earth.radius, earth.g), 1 = WGS-84 (radii of curvature, "
+        "Somigliana gravity); WGS-84 needs mode 2 or 3",
+        choices={0: "sphere", 1: "wgs84"},
+        why="the two Earth models there are",
+    )
 
     g: float = parameter(
         9.81,
@@ -398,9 +564,10 @@ class SinsParameters:
     mode: int = parameter(
         SCHULER,
         "Model: 1 = schuler (the paper's decoupled channels), "
-        "2 = earth_rate (Earth-rate and Coriolis coupling at latitude)",
+        "2 = earth_rate (Earth-rate and Coriolis coupling at latitude), "
+        "3 = moving (the truth.* inputs drive the model)",
         choices=MODES,
-        why="the two models there are",
+        why="the three models there are",
     )
     gyro: GyroErrors = field(default_factory=GyroErrors)
     accel: AccelErrors = field(default_factory=AccelErrors)
@@ -408,7 +575,7 @@ class SinsParameters:
     earth: Earth = field(default_factory=Earth)
     latitude: float = parameter(
         0.9599,
-        "Latitude, |latitude| < 90 deg in earth_rate mode [rad]",
+        "Latitude, |latitude| < 90 deg in earth_rate mode; mode 3 reads truth.latitude [rad]",
         unit="rad",
         display="deg",
         low=-math.pi / 2,
@@ -621,7 +788,12 @@ def check_parameter(spec: ParameterSpec, value: Any) -> str | None:
 LATITUDE_EARTH_RATE = (
     "latitude must satisfy |latitude| < pi/2 rad (90 deg) in earth_rate mode, got {value}"
 )
-"""The one rule across parameters: tan(latitude) enters F in earth_rate mode."""
+"""A rule across parameters: tan(latitude) enters F in earth_rate mode."""
+WGS84_NEEDS_EARTH_RATE = (
+    "earth.model must be 0 (sphere) in mode 1 (schuler), got {value}: the paper's model has "
+    "one radius; WGS-84 needs mode 2 or 3"
+)
+"""A rule across parameters: the Schuler model is the sphere's."""
 
 
 def validate(params: SinsParameters) -> None:
@@ -634,3 +806,5 @@ def validate(params: SinsParameters) -> None:
     latitude, limit = float(params.latitude), SPEC_BY_NAME["latitude"].high  # pi/2
     if params.mode == EARTH_RATE and not (limit is not None and abs(latitude) < limit):
         raise ValueError(LATITUDE_EARTH_RATE.format(value=repr(latitude)))
+    if params.mode == SCHULER and params.earth.model != 0:
+        raise ValueError(WGS84_NEEDS_EARTH_RATE.format(value=params.earth.model))

@@ -11,9 +11,19 @@ parameter is positive (a zero sigma adds no state):
 White noise (ARW, VRW) adds no state: it drives the attitude and velocity errors directly.
 The known bias and the FMU's bias and noise inputs are deterministic inputs, not states.
 
-State order, which is also the order of the initial random draws (DESIGN 3.5):
+Errors that need motion (DESIGN 6.2), per sensor: ``eps += (S_g + M_g) w_ib^b + G_g f^b``,
+``da += (S_a + M_a) f^b`` with S the diagonal scale-factor errors, M the off-diagonal
+misalignments (``M[i][j]``: axis i's sensitivity to input along j) and G the gyro's
+g-sensitivity. Each element is a known constant (a deterministic error, see
+:func:`motion_matrices`) plus a random turn-on constant, a state only when its sigma > 0
+(:data:`MOTION_SOURCES`).
+
+State order, which is also the order of the initial random draws (DESIGN 3.5, 6.2):
 turn-on biases (gyro x y z, then accelerometer x y z), then Gauss-Markov biases (same
-order), then random walks (same order).
+order), then random walks (same order, no draw), then the random constants of
+:data:`MOTION_SOURCES` in the order of the parameter table: scale factors (gyro x y z,
+accelerometer x y z), misalignments (gyro xy xz yx yz zx zy, then accelerometer), gyro
+g-sensitivities (xx xy .. zz).
 """
 
 from __future__ import annotations
@@ -21,6 +31,8 @@ from __future__ import annotations
 import math
 from collections.abc import Callable
 from dataclasses import dataclass
+
+import numpy as np
 
 from .params import AccelErrors, GyroErrors, SinsParameters
 
@@ -87,6 +99,12 @@ class SensorState:
         Density of the white noise driving the state [unit/s^0.5]; 0 for a turn-on bias.
     initial_sigma
         Standard deviation of the state at t = 0 [state unit]; 0 for a random walk.
+    sensed
+        What the state multiplies to give a sensor error: ``"bias"`` (nothing, it is an
+        error itself), ``"rate"`` (the true angular rate w_ib^b) or ``"force"`` (the true
+        specific force f^b).
+    input_axis
+        The axis of the sensed quantity (0, 1, 2), or -1 for a bias.
     """
 
     name: str
@@ -96,6 +114,8 @@ class SensorState:
     decay_rate: float
     drive_density: float
     initial_sigma: float
+    sensed: str = "bias"
+    input_axis: int = -1
 
 
 def concept_value(group: GyroErrors | AccelErrors, concept: str) -> float:
@@ -125,6 +145,89 @@ def sensor_states(params: SinsParameters) -> list[SensorState]:
                     )
                 )
     return states
+
+
+@dataclass(frozen=True)
+class MotionSource:
+    """One matrix of motion-dependent sensor errors (DESIGN 6.2), known part and random part.
+
+    ``known`` is the sensor parameter with the known elements (``scale_factor``), ``sigma``
+    the one with the 1-sigma of every random element; ``elements`` the (sensor axis,
+    input axis) pairs in parameter order; ``sensed`` is ``"rate"`` or ``"force"``, or
+    ``"own"`` for the sensor's own input (rate for a gyro, force for an accelerometer).
+    """
+
+    name: str
+    sensors: tuple[str, ...]
+    known: str
+    sigma: str
+    elements: tuple[tuple[int, int], ...]
+    sensed: str
+
+    def sensed_by(self, sensor: str) -> str:
+        """What this error multiplies for ``sensor``: ``"rate"`` or ``"force"``."""
+        if self.sensed != "own":
+            return self.sensed
+        return "rate" if sensor == "gyro" else "force"
+
+
+DIAGONAL = ((0, 0), (1, 1), (2, 2))
+OFF_DIAGONAL = ((0, 1), (0, 2), (1, 0), (1, 2), (2, 0), (2, 1))
+FULL = tuple((i, j) for i in range(3) for j in range(3))
+MOTION_SOURCES: tuple[MotionSource, ...] = (
+    MotionSource("scale_factor", SENSORS, "scale_factor", "scale_factor_sigma", DIAGONAL, "own"),
+    MotionSource(
+        "misalignment", SENSORS, "misalignment", "misalignment_sigma", OFF_DIAGONAL, "own"
+    ),
+    MotionSource("g_sensitivity", ("gyro",), "g_sensitivity", "g_sensitivity_sigma", FULL, "force"),
+)
+"""The motion-dependent errors in state (and draw) order, after :data:`SOURCE_TABLE`'s."""
+
+
+def element_name(source: MotionSource, element: tuple[int, int]) -> str:
+    """The parameter suffix of one element: ``x`` for a scale factor, ``xy`` otherwise."""
+    i, j = element
+    return AXES[i] if source.elements is DIAGONAL else AXES[i] + AXES[j]
+
+
+def motion_states(params: SinsParameters) -> list[SensorState]:
+    """The random constants of :data:`MOTION_SOURCES` the parameters call for, in order."""
+    states: list[SensorState] = []
+    for source in MOTION_SOURCES:
+        for sensor in source.sensors:
+            sigma = concept_value(getattr(params, sensor), source.sigma)
+            if not sigma > 0.0:
+                continue  # a zero sigma adds no state
+            for element in source.elements:
+                states.append(
+                    SensorState(
+                        f"{sensor}.{source.name}.{element_name(source, element)}",
+                        sensor,
+                        source.name,
+                        element[0],
+                        0.0,
+                        0.0,
+                        sigma,
+                        source.sensed_by(sensor),
+                        element[1],
+                    )
+                )
+    return states
+
+
+def motion_matrices(params: SinsParameters) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+    """The known motion-dependent error matrices (each 3x3, row = sensor axis):
+    ``(K_g, G_g, K_a)`` with ``eps += K_g w_ib^b + G_g f^b`` [rad/s] and
+    ``da += K_a f^b`` [m/s^2]; ``K = S + M`` [1, rad], ``G_g`` [rad/s per m/s^2]."""
+    matrices = {("gyro", "rate"): np.zeros((3, 3)), ("gyro", "force"): np.zeros((3, 3))}
+    matrices[("accel", "force")] = np.zeros((3, 3))
+    for source in MOTION_SOURCES:
+        for sensor in source.sensors:
+            known = getattr(getattr(params, sensor), source.known).as_tuple()
+            target = matrices[(sensor, source.sensed_by(sensor))]
+            for (i, j), value in zip(source.elements, known, strict=True):
+                target[i, j] += float(value)
+    return matrices[("gyro", "rate")], matrices[("gyro", "force")], matrices[("accel", "force")]
 
 
 def sensor_parameter_name(sensor: str, concept: str) -> str:

@@ -179,18 +179,19 @@ class _StepJournal:
 
     def restart(self, stepper: Any) -> None:
         self.checkpoint = stepper.get_state()
-        self.steps: list[tuple[float, list[float]]] = []
+        self.steps: list[tuple[float, list[float], tuple[float, ...]]] = []
 
     def record(self, stepper: Any, step_size: float, external: list[float]) -> None:
-        self.steps.append((step_size, external))
+        self.steps.append((step_size, external, stepper.truth))
         if len(self.steps) >= self.EVERY:
             self.restart(stepper)
 
     def rewind(self, stepper: Any) -> None:
         """Put ``stepper`` back to the state after the last recorded step."""
         stepper.set_state(self.checkpoint)
-        for step_size, external in self.steps:
+        for step_size, external, truth in self.steps:
             stepper.set_external(external)
+            stepper.set_truth(truth)
             stepper.step(step_size)
 
 
@@ -245,7 +246,7 @@ class SinsErrors(Fmi2Slave):
         self._types = {v.name: v.type for v in self._variables.PARAMETERS}
         self._input_names = [v.name for v in self._variables.INPUTS]
         self._output_names = [v.name for v in self._variables.OUTPUTS]
-        self._inputs = [0.0] * len(self._input_names)
+        self._inputs = [float(v.start) for v in self._variables.INPUTS]
         self._applied_inputs: list[float] | None = None  # what the stepper has now
         self._external: list[float] = [0.0] * 6
         self._outputs = [0.0] * len(self._output_names)
@@ -403,12 +404,14 @@ class SinsErrors(Fmi2Slave):
             self._init_error = f"invalid parameter: {exc}"
 
     def _apply_inputs(self) -> None:
-        # Each input adds to its sensor error (the table's Variable.target).
+        # Each sensor error input adds to its sensor error (the table's Variable.target);
+        # the truth inputs make the truth vector (Variable.truth_index), checked there.
         v = self._inputs
         if not math.isfinite(sum(v)):
             bad = next(k for k, value in enumerate(v) if not math.isfinite(value))
             raise ValueError(f"input {self._input_names[bad]} = {v[bad]!r}: inputs must be finite")
         external = self._variables.external_errors(v)
+        self._stepper.set_truth(self._variables.truth_of(v))
         self._stepper.set_external(external)
         self._external = external
         self._applied_inputs = list(v)

@@ -23,15 +23,24 @@ buffers); P is propagated a block of steps at a time while the step size repeats
 from __future__ import annotations
 
 import math
+from collections import OrderedDict
 from typing import Any
 
 import numpy as np
 
 from .covariance import Covariance
 from .discretize import Discretisation, DiscretisationCache, canonical_step
-from .model import ERROR_STATE_NAMES, LinearSystem, build_system, known_bias
-from .params import SinsParameters
+from .model import (
+    ERROR_STATE_NAMES,
+    LinearSystem,
+    assemble,
+    known_bias,
+    structure,
+    truth_vector,
+)
+from .params import MOVING, SinsParameters, validate
 from .philox import MAX_INDEX, NormalBuffer
+from .truth import N_TRUTH, TRUTH_START, check_truth
 
 LINEAR_OUTPUT_NAMES = (
     "attitude_error.north",
@@ -78,7 +87,9 @@ _SIGMA_HORIZONTAL = _SIGMA.stop
 """``sigma.position.horizontal``: DRMS, ``sqrt(sigma_pN^2 + sigma_pE^2)`` (horizontal.py)."""
 _PREDICTED = slice(_SIGMA.start, len(OUTPUT_NAMES))
 """Every output that is a prediction (the same in every run of one parameter set)."""
-_STATE_FORMAT = "sinsfmu.stepper/1"
+_STATE_FORMAT = "sinsfmu.stepper/2"
+TRUTH_CACHE = 4
+"""Mode 3: truths whose system and discretisations are kept (a master that revisits one)."""
 
 
 def _output_maps(system: LinearSystem) -> tuple[np.ndarray, np.ndarray]:
@@ -90,15 +101,14 @@ def _output_maps(system: LinearSystem) -> tuple[np.ndarray, np.ndarray]:
     for name, index in zip(ERROR_STATE_NAMES, system.error_index, strict=True):
         if index >= 0:
             c[rows[name], index] = 1.0
-    # Euler-angle errors of a level, north-facing vehicle (DESIGN 4).
-    for euler, phi in (("roll", "north"), ("pitch", "east"), ("heading", "down")):
-        c[rows[f"attitude_error.{euler}"]] = -c[rows[f"attitude_error.{phi}"]]
-    n_err = system.n_error
-    for j, state in enumerate(system.sensor_states):
-        c[rows[f"{state.sensor}.total_error.{'xyz'[state.axis]}"], n_err + j] = 1.0
+    phi = [rows[f"attitude_error.{axis}"] for axis in ("north", "east", "down")]
+    euler = [rows[f"attitude_error.{angle}"] for angle in ("roll", "pitch", "heading")]
+    c[euler] = system.euler_jacobian @ c[phi]
     for k, axis in enumerate("xyz"):
-        d[rows[f"gyro.total_error.{axis}"], k] = 1.0
-        d[rows[f"accel.total_error.{axis}"], 3 + k] = 1.0
+        for sensor, offset in (("gyro", 0), ("accel", 3)):
+            row = rows[f"{sensor}.total_error.{axis}"]
+            c[row] = system.error_gain[offset + k]
+            d[row, offset + k] = 1.0
     return c, d
 
 
@@ -122,7 +132,13 @@ class Stepper:
 
     def __init__(self, params: SinsParameters) -> None:
         self.params = params.copy()
-        self.system = build_system(self.params)
+        validate(self.params)
+        self.moving = self.params.mode == MOVING
+        self._structure = structure(self.params)
+        self._truth = tuple(float(x) for x in TRUTH_START)
+        # mode 3: (system, discretisations) of the last few truths, most recent last
+        self._by_truth: OrderedDict[tuple[float, ...], tuple[LinearSystem, Any]] = OrderedDict()
+        self.system = assemble(self._structure, self.params, truth_vector(self.params))
         self.cache = DiscretisationCache(self.system)
         n = self.system.n_states
         self.n_states = n
@@ -131,15 +147,13 @@ class Stepper:
         # Work vectors v = [z, u, n]: a step is z+ = [Phi Gamma S] v, one product written
         # into the other vector's z, then the two swap (no copy of z per step).
         self._v = np.zeros(2 * n + 6)
-        self._v[n : n + 6] = self._known_bias
         self._v_next = self._v.copy()
         self._bind_views()
-        c, d = _output_maps(self.system)
-        self._cd = np.hstack([c, d])
         self._outputs = np.zeros(len(OUTPUT_NAMES))
         self._linear_view = self._outputs[:_HORIZONTAL]
         kept = np.flatnonzero(self.system.error_index >= 0)
         self._sigma_positions = _SIGMA.start + kept
+        self._use_system(self.system, self.cache)
         self._covariance = Covariance(
             self.system.initial_covariance(), self.system.error_index[kept]
         )
@@ -149,6 +163,53 @@ class Stepper:
         self._all_errors_kept = kept.size == 9
         self._sigma_view = self._outputs[_SIGMA]
         self.reset()
+
+    def _use_system(self, system: LinearSystem, cache: DiscretisationCache) -> None:
+        """Make ``system`` (at the current truth) the one stepped and output."""
+        self.system, self.cache = system, cache
+        c, d = _output_maps(system)
+        self._cd = np.hstack([c, d])
+        self._write_u()
+
+    def _write_u(self) -> None:
+        n = self.n_states
+        known, motion, external = self._known_bias, self.system.known_motion, self._external
+        u = [known[k] + float(motion[k]) + external[k] for k in range(6)]
+        self._v[n : n + 6] = u
+        self._v_next[n : n + 6] = u
+
+    @property
+    def truth(self) -> tuple[float, ...]:
+        """The truth vector the model is at (mode 3; :data:`TRUTH_INPUT_NAMES` order, SI)."""
+        return self._truth
+
+    def set_truth(self, values: Any) -> None:
+        """Mode 3: the true trajectory for the next steps, 14 values in
+        :data:`~sinsfmu.truth.TRUTH_INPUT_NAMES` order (SI), held over each step.
+
+        Raises ``ValueError`` naming the input for a value that is not finite or out of its
+        range. Ignored (after the check) in modes 1 and 2.
+        """
+        truth = tuple(float(x) for x in values)
+        if truth == self._truth:
+            return
+        if len(truth) != N_TRUTH:
+            raise ValueError(f"the truth is {N_TRUTH} values, got {len(truth)}")
+        check_truth(truth)
+        self._truth = truth
+        if not self.moving:
+            return
+        self._per_step.clear()
+        entry = self._by_truth.get(truth)
+        if entry is None:
+            system = assemble(self._structure, self.params, np.array(truth))
+            entry = (system, DiscretisationCache(system, capacity=4))
+            if len(self._by_truth) >= TRUTH_CACHE:
+                self._by_truth.popitem(last=False)
+            self._by_truth[truth] = entry
+        else:
+            self._by_truth.move_to_end(truth)
+        self._use_system(*entry)
 
     def _bind_views(self) -> None:
         n = self.n_states
@@ -170,8 +231,20 @@ class Stepper:
         """Current covariance of z (a new array; units of the states squared)."""
         return self._covariance.matrix()
 
-    def _phi_qd(self, step_size: float) -> tuple[np.ndarray, np.ndarray]:
-        d = self.cache.get(step_size)
+    def _covariance_key(self, h: float) -> Any:
+        """What identifies one step's (Phi, Qd) for the covariance's blocks: the step size,
+        and in mode 3 also the truth it was taken at."""
+        return (h, *self._truth) if self.moving else h
+
+    def _phi_qd(self, key: Any) -> tuple[np.ndarray, np.ndarray]:
+        """(Phi, Qd) of a covariance key (a restored block's operators)."""
+        if isinstance(key, (list, tuple)):
+            h, truth = float(key[0]), tuple(float(x) for x in key[1:])
+            check_truth(truth)
+            system = assemble(self._structure, self.params, np.array(truth, dtype=float))
+            d = DiscretisationCache(system, capacity=1).get(h)
+        else:
+            d = self.cache.get(key)
         return d.phi, d.qd
 
     @property
@@ -188,7 +261,7 @@ class Stepper:
         self.steps = 0
         self._z_view[:] = self.system.initial_mean
         self._normals.position = 0
-        random_init = np.flatnonzero(self.system.initial_sigma > 0.0)
+        random_init = self.system.initial_draw_order()
         if self.noise_enabled and random_init.size:
             draws = self._normals.take(random_init.size)
             self._z_view[random_init] += self.system.initial_sigma[random_init] * draws
@@ -223,11 +296,7 @@ class Stepper:
         if values == self._external:
             return
         self._external = list(values)
-        n = self.n_states
-        known = self._known_bias
-        u = [known[k] + values[k] for k in range(6)]
-        self._v[n : n + 6] = u
-        self._v_next[n : n + 6] = u
+        self._write_u()
 
     def _discretisation(self, step_size: float) -> tuple[Discretisation, float]:
         """(discretisation, canonical h) for a step size as the master gives it.
@@ -257,7 +326,7 @@ class Stepper:
         else:
             np.dot(d.transition[:, : self.n_states + 6], self._zu_view, out=self._z_next)
         self._swap()
-        self._covariance.step(h, d.phi, d.qd)
+        self._covariance.step(self._covariance_key(h) if self.moving else h, d.phi, d.qd)
         self.time += step_size
         self.steps += 1
 
@@ -301,6 +370,7 @@ class Stepper:
             "P": self.P.tolist(),  # for reading; the covariance entry restores it exactly
             "covariance": self._covariance.get_state(),
             "external_input": list(self._external),
+            "truth": list(self._truth),
             "normal_position": self._normals.position,
         }
 
@@ -317,6 +387,7 @@ class Stepper:
             time = float(state["time"])
             steps = int(state["steps"])
             position = int(state["normal_position"])
+            truth = [float(x) for x in state["truth"]]
         except (KeyError, TypeError, ValueError) as exc:
             raise ValueError(f"malformed stepper state: {exc}") from None
         if x.shape != (n,) or external.shape != (6,):
@@ -327,6 +398,7 @@ class Stepper:
         covariance = state.get("covariance")
         if not isinstance(covariance, dict):
             raise ValueError("malformed stepper state: covariance missing")
+        self.set_truth(truth)  # checks it: a state's truth passed the same check once
         self._covariance.set_state(covariance, self._phi_qd)
         self._z_view[:] = x
         self.set_external(external.tolist())

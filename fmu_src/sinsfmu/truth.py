@@ -25,29 +25,65 @@ REST_EARTH_RATE = 7.292115e-5
 
 @dataclass(frozen=True)
 class TruthInput:
-    """One ``truth.*`` input: FMU name, unit, display unit, description."""
+    """One ``truth.*`` input: FMU name, unit, display unit, description, and the allowed
+    range ``low`` .. ``high`` (SI; open when ``open_range``: latitude and pitch, where
+    tan() enters the model)."""
 
     name: str
     unit: str
     display: str | None
     description: str
+    low: float
+    high: float
+    open_range: bool = False
+
+    def message(self, value: float) -> str | None:
+        """Why ``value`` is refused, or None when it is allowed."""
+        inside = self.low < value < self.high if self.open_range else self.low <= value <= self.high
+        if inside:
+            return None
+        brackets = ("(", ")") if self.open_range else ("[", "]")
+        span = f"{brackets[0]}{self.low:g}, {self.high:g}{brackets[1]} {self.unit}"
+        return f"input {self.name} must be a finite number in {span}, got {value!r}"
 
 
-def _triple(group: str, axes: tuple[str, str, str], unit: str, display: str | None, text: str):
+def _triple(
+    group: str,
+    axes: tuple[str, str, str],
+    unit: str,
+    display: str | None,
+    text: str,
+    limit: float,
+) -> tuple[TruthInput, ...]:
     return tuple(
-        TruthInput(f"truth.{group}.{axis}", unit, display, text.format(axis=axis)) for axis in axes
+        TruthInput(f"truth.{group}.{axis}", unit, display, text.format(axis=axis), -limit, limit)
+        for axis in axes
     )
 
 
+HALF_PI = math.pi / 2
+
+
 TRUTH_INPUTS: tuple[TruthInput, ...] = (
-    TruthInput("truth.latitude", "rad", "deg", "True geodetic latitude, |latitude| < 90 deg [rad]"),
-    TruthInput("truth.height", "m", None, "True height above the ellipsoid (sphere) [m]"),
+    TruthInput(
+        "truth.latitude",
+        "rad",
+        "deg",
+        "True geodetic latitude, |latitude| < 90 deg [rad]",
+        -HALF_PI,
+        HALF_PI,
+        open_range=True,
+    ),
+    TruthInput(
+        "truth.height", "m", None, "True height above the ellipsoid (sphere) [m]", -2e4, 1e8
+    ),
     *_triple(
         "velocity",
         ("north", "east", "down"),
         "m/s",
         None,
         "True velocity relative to the Earth, {axis} [m/s]",
+        1e5,
     ),
     *_triple(
         "attitude",
@@ -55,6 +91,7 @@ TRUTH_INPUTS: tuple[TruthInput, ...] = (
         "rad",
         "deg",
         "True body-to-NED Euler angle (z-y-x), {axis} [rad]",
+        1e3,
     ),
     *_triple(
         "specific_force",
@@ -62,6 +99,7 @@ TRUTH_INPUTS: tuple[TruthInput, ...] = (
         "m/s2",
         None,
         "True specific force, body axis {axis}: what a perfect accelerometer reads [m/s2]",
+        1e5,
     ),
     *_triple(
         "angular_rate",
@@ -69,9 +107,16 @@ TRUTH_INPUTS: tuple[TruthInput, ...] = (
         "rad/s",
         "deg/s",
         "True inertial angular rate, body axis {axis}: what a perfect gyro reads [rad/s]",
+        1e3,
     ),
 )
 """The truth inputs in value-reference order."""
+TRUTH_INPUTS = tuple(
+    TruthInput(t.name, t.unit, t.display, t.description, -HALF_PI, HALF_PI, open_range=True)
+    if t.name == "truth.attitude.pitch"
+    else t
+    for t in TRUTH_INPUTS
+)
 TRUTH_INPUT_NAMES = tuple(t.name for t in TRUTH_INPUTS)
 N_TRUTH = len(TRUTH_INPUTS)
 
@@ -81,6 +126,15 @@ ATTITUDE = slice(5, 8)
 SPECIFIC_FORCE = slice(8, 11)
 ANGULAR_RATE = slice(11, 14)
 """Positions of the truth quantities in a truth vector (:data:`TRUTH_INPUT_NAMES` order)."""
+
+
+def check_truth(truth: tuple[float, ...]) -> None:
+    """Raise ``ValueError`` naming the first truth value that is not finite or out of its
+    range (pitch and latitude: |x| < 90 deg, where the model divides by their cosine)."""
+    for spec, value in zip(TRUTH_INPUTS, truth, strict=True):
+        message = spec.message(value)
+        if message is not None:
+            raise ValueError(message)
 
 
 def rest_truth(

@@ -77,7 +77,7 @@ class Unit:
 UNITS: dict[str, Unit] = {
     u.name: u
     for u in (
-        Unit("rad", {"rad": 1}, (DisplayUnit("deg", RAD_TO_DEG),)),
+        Unit("rad", {"rad": 1}, (DisplayUnit("deg", RAD_TO_DEG), DisplayUnit("mrad", 1e3))),
         Unit(
             "rad/s",
             {"rad": 1, "s": -1},
@@ -104,6 +104,13 @@ UNITS: dict[str, Unit] = {
         Unit("m/s", {"m": 1, "s": -1}, (DisplayUnit("km/h", 3.6),)),
         Unit("m", {"m": 1}, (DisplayUnit("km", 1e-3),)),
         Unit("s", {"s": 1}, (DisplayUnit("min", 1.0 / 60.0), DisplayUnit("h", 1.0 / HOUR))),
+        Unit("1", {}, (DisplayUnit("ppm", 1e6),)),
+        # gyro g-sensitivity: rad/s per m/s2 = rad s/m
+        Unit(
+            "rad/s/(m/s2)",
+            {"rad": 1, "s": 1, "m": -1},
+            (DisplayUnit("(deg/h)/g", RAD_TO_DEG * HOUR * STANDARD_GRAVITY),),
+        ),
     )
 }
 """Every unit an FMU variable uses, with its display units, by FMI name."""
@@ -163,6 +170,13 @@ _UNITS: dict[str, tuple[float, str]] = {
     "h": (HOUR, "s"),
     "1": (1.0, "1"),
     "ppm": (1e-6, "1"),
+    "%": (1e-2, "1"),
+    # gyro g-sensitivity
+    "rad/s/(m/s2)": (1.0, "rad/s/(m/s2)"),
+    "(deg/h)/g": (DEG_PER_H / STANDARD_GRAVITY, "rad/s/(m/s2)"),
+    "deg/h/g": (DEG_PER_H / STANDARD_GRAVITY, "rad/s/(m/s2)"),
+    "(deg/s)/g": (DEG_PER_S / STANDARD_GRAVITY, "rad/s/(m/s2)"),
+    "deg/s/g": (DEG_PER_S / STANDARD_GRAVITY, "rad/s/(m/s2)"),
 }
 
 

@@ -19,6 +19,7 @@ from dataclasses import dataclass
 from .params import AXIS_WORDS, PARAMETER_SPECS
 from .sensors import AXES, SENSORS, initial_draw_dependencies
 from .stepper import OUTPUT_NAMES
+from .truth import TRUTH_INPUTS, TRUTH_START
 from .units import UNITS, DisplayUnit, Unit
 
 __all__ = [
@@ -43,8 +44,9 @@ class Variable:
     ``input`` or ``output``; ``start`` is None for outputs (initial = calculated).
     ``initial_dependencies`` lists, for an output, the variables its initial value depends
     on (ModelStructure/InitialUnknowns). ``why`` justifies a parameter's range. ``target``
-    is, for an input, the index of the sensor error it adds to (gyro x y z = 0 1 2, accel
-    x y z = 3 4 5).
+    is, for a sensor error input, the index of the sensor error it adds to (gyro x y z =
+    0 1 2, accel x y z = 3 4 5); ``truth_index`` for a ``truth.*`` input its place in the
+    truth vector (:data:`sinsfmu.truth.TRUTH_INPUT_NAMES`).
     """
 
     name: str
@@ -60,6 +62,7 @@ class Variable:
     initial_dependencies: tuple[str, ...] = ()
     why: str = ""
     target: int = -1
+    truth_index: int = -1
 
 
 _SENSOR_UNITS = {"gyro": ("rad/s", "deg/h", "Gyro"), "accel": ("m/s2", "ug", "Accelerometer")}
@@ -106,6 +109,22 @@ def _inputs() -> list[Variable]:
                         target=3 * k + axis,
                     )
                 )
+    for index, (truth, start) in enumerate(zip(TRUTH_INPUTS, TRUTH_START, strict=True)):
+        variables.append(
+            Variable(
+                truth.name,
+                "Real",
+                "input",
+                "continuous",
+                truth.description + " (mode 3; start: at rest, level, north-facing)",
+                truth.unit,
+                truth.display,
+                start,
+                truth.low,
+                truth.high,
+                truth_index=index,
+            )
+        )
     return variables
 
 
@@ -185,10 +204,25 @@ VARIABLES: tuple[Variable, ...] = PARAMETERS + INPUTS + OUTPUTS
 BY_NAME: dict[str, Variable] = {v.name: v for v in VARIABLES}
 
 
+SENSOR_ERROR_INPUTS: tuple[Variable, ...] = tuple(v for v in INPUTS if v.target >= 0)
+TRUTH_VARIABLES: tuple[Variable, ...] = tuple(v for v in INPUTS if v.truth_index >= 0)
+
+
 def external_errors(inputs: list[float]) -> list[float]:
     """The six external sensor errors (gyro x y z [rad/s], accel x y z [m/s2]) from the
-    input values in table order: each input adds to its :attr:`Variable.target`."""
+    input values in table order: each sensor error input adds to its
+    :attr:`Variable.target`."""
     errors = [-0.0] * 6  # -0.0 + x == x for every x, so one input gives it unchanged
     for var, value in zip(INPUTS, inputs, strict=True):
-        errors[var.target] += value
+        if var.target >= 0:
+            errors[var.target] += value
     return errors
+
+
+def truth_of(inputs: list[float]) -> list[float]:
+    """The truth vector (mode 3) from the input values in table order."""
+    truth = list(TRUTH_START)
+    for var, value in zip(INPUTS, inputs, strict=True):
+        if var.truth_index >= 0:
+            truth[var.truth_index] = value
+    return truth
