@@ -13,7 +13,7 @@ import numpy as np
 import pytest
 from fmu_driver import OUTPUT_NAMES, Instance, unpacked
 
-from sinsfmu.params import PARAMETER_SPECS, SPEC_BY_NAME, check_parameter
+from sinsfmu.params import PARAMETER_SPECS, SPEC_BY_NAME, SinsParameters, check_parameter, validate
 from sinsfmu.variables import INPUTS
 
 REAL_EXTREMES = (-1.0, 0.0, 1e-300, 1e300, math.nan, math.inf, -math.inf)
@@ -93,30 +93,42 @@ BASE: dict[str, Any] = {
     "accel.turn_on_bias_sigma": 1e-3,
     "accel.markov_bias_sigma": 2e-3,
     "accel.random_walk": 1e-5,
+    "gyro.scale_factor_sigma": 1e-3,
+    "gyro.misalignment_sigma": 2e-3,
+    "gyro.g_sensitivity_sigma": 1e-5,
+    "accel.scale_factor_sigma": 3e-3,
+    "accel.misalignment_sigma": 4e-3,
     "vertical_channel": 1,
     **{p.name: 0.01 * (k + 1) for k, p in enumerate(PARAMETER_SPECS) if ".bias." in p.name},
+    **{
+        p.name: 1e-4 * (k + 1)
+        for k, p in enumerate(PARAMETER_SPECS)
+        if p.name.split(".")[1:2] in (["scale_factor"], ["misalignment"], ["g_sensitivity"])
+    },
     **{p.name: 0.001 * (k + 1) for k, p in enumerate(PARAMETER_SPECS) if p.name[:5] == "init."},
     **{v.name: 1e-3 * (k + 1) for k, v in enumerate(INPUTS)},
 }
 
 
-def _alternatives(name: str) -> list[Any]:
-    """Other values of variable ``name`` that keep it valid (for a sigma: also 0, no state)."""
+def _alternatives(name: str, base_values: dict[str, Any]) -> list[Any]:
+    """Other values of variable ``name`` (for a sigma: also 0, no state)."""
     if name in SPEC_BY_NAME:
         spec = SPEC_BY_NAME[name]
-        value = BASE.get(name, spec.start)
+        value = base_values.get(name, spec.start)
         if spec.type == "Boolean":
             return [not value]
         if name == "mode":
-            return [2]
+            return [m for m in (1, 2, 3) if m != value]
         if name == "vertical_channel":
             return [0, 2]
+        if name == "earth.model":
+            return [1 - value]
         if spec.type == "Integer":
             return [value + 1]
         assert spec.high is not None
         options = [min(value * 1.5 + 1e-3 * spec.high, spec.high)]
         return options + ([0.0] if spec.low == 0.0 and value != 0.0 else [])
-    return [BASE[name] * 1.5 + 1e-4]
+    return [base_values[name] * 1.5 + 1e-4]
 
 
 def _outputs_at_start(fmu: Path, values: dict[str, Any]) -> np.ndarray:
@@ -126,14 +138,40 @@ def _outputs_at_start(fmu: Path, values: dict[str, Any]) -> np.ndarray:
         return inst.output_array()
 
 
+BASES = (
+    BASE,  # mode 1: sensors sense the parked truth
+    {**BASE, "mode": 3},  # the truth inputs (all non-zero in BASE) drive the model
+    {**BASE, "mode": 2, "earth.model": 1},  # WGS-84 gravity depends on latitude
+)
+"""Dependencies are structural: observed as the union over these."""
+
+
+def _valid(values: dict[str, Any]) -> bool:
+    try:
+        validate(SinsParameters.from_flat({k: v for k, v in values.items() if k in SPEC_BY_NAME}))
+    except ValueError:
+        return False
+    return True
+
+
 def _observed_dependencies(fmu: Path) -> dict[str, set[str]]:
-    """For each output, the variables whose change changes its value at t = 0."""
-    base = _outputs_at_start(fmu, BASE)
+    """For each output, the variables whose change changes its value at t = 0, in any of
+    :data:`BASES`."""
     observed: dict[str, set[str]] = {name: set() for name in OUTPUT_NAMES}
+    for base_values in BASES:
+        _observe(fmu, base_values, observed)
+    return observed
+
+
+def _observe(fmu: Path, base_values: dict[str, Any], observed: dict[str, set[str]]) -> None:
+    base = _outputs_at_start(fmu, base_values)
     names = [p.name for p in PARAMETER_SPECS] + [v.name for v in INPUTS]
     for name in names:
-        for alternative in _alternatives(name):
-            changed = _outputs_at_start(fmu, {**BASE, name: alternative})
+        for alternative in _alternatives(name, base_values):
+            values = {**base_values, name: alternative}
+            if not _valid(values):
+                continue  # e.g. WGS-84 in mode 1: refused, tested elsewhere
+            changed = _outputs_at_start(fmu, values)
             # rtol: the order in which a dot product adds the same terms depends on the
             # number of states (SIMD), a rounding change and not a dependency
             for k in np.flatnonzero(~np.isclose(changed, base, rtol=1e-12, atol=0.0)):

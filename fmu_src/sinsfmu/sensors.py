@@ -240,21 +240,66 @@ def sensor_parameter_name(sensor: str, concept: str) -> str:
     return name
 
 
-def initial_draw_dependencies(sensor: str) -> tuple[str, ...]:
-    """Parameters that a ``sensor`` bias state's value at t = 0 depends on.
+@dataclass(frozen=True)
+class InitialDraw:
+    """One normal drawn at reset (or skipped: its sigma is 0), in draw order.
 
-    The states drawn at reset take one normal each, in state order, from one stream: a
-    state's draw depends on its own sigma and on whether every state drawn before it is
-    present. So the value at t = 0 of ``sensor``'s bias states depends on the presence
-    parameter of every drawn source of any sensor that comes before (or is) one of its own
-    drawn sources, plus ``seed`` and ``noise_enabled``.
+    ``affects`` is what the value feeds: ``"gyro.x"`` (a sensor error of that axis) or a
+    navigation error's output name (``"attitude_error.north"``); ``presence`` the parameters
+    that decide whether it is drawn; ``value`` those that scale it.
     """
-    order = [(source, s) for source in SOURCE_TABLE if source.initial_sigma for s in SENSORS]
-    last = max((i for i, (_, s) in enumerate(order) if s == sensor), default=-1)
-    names = {sensor_parameter_name(s, src.present_if) for src, s in order[: last + 1]}
-    names.update(
-        sensor_parameter_name(s, src.initial_sigma)
-        for src, s in order[: last + 1]
-        if s == sensor and src.initial_sigma
-    )
+
+    affects: str
+    presence: tuple[str, ...]
+    value: tuple[str, ...]
+
+
+NAV_INITIAL = (
+    ("attitude_error", "attitude_sigma"),
+    ("velocity_error", "velocity_sigma"),
+    ("position_error", "position_sigma"),
+)
+"""The navigation errors with an initial uncertainty: (output group, ``init.`` sigma)."""
+
+
+def initial_draws() -> list[InitialDraw]:
+    """Every possible draw at reset, in the documented order (DESIGN 3.5, 6.2): the sensor
+    states with a sigma at t = 0 in state order, then the initial navigation errors."""
+    draws: list[InitialDraw] = []
+    for source in SOURCE_TABLE:
+        if source.initial_sigma is None:
+            continue
+        for sensor in SENSORS:
+            presence = (sensor_parameter_name(sensor, source.present_if),)
+            value = (sensor_parameter_name(sensor, source.initial_sigma),)
+            draws += [InitialDraw(f"{sensor}.{axis}", presence, value) for axis in AXES]
+    for motion in MOTION_SOURCES:
+        for sensor in motion.sensors:
+            name = (f"{sensor}.{motion.sigma}",)
+            draws += [InitialDraw(f"{sensor}.{AXES[i]}", name, name) for i, _ in motion.elements]
+    for group, sigma in NAV_INITIAL:
+        for axis in ("north", "east", "down"):
+            name = f"init.{sigma}.{axis}"
+            presence = (
+                (name, "vertical_channel")
+                if axis == "down" and group != NAV_INITIAL[0][0]
+                else (name,)
+            )
+            draws.append(InitialDraw(f"{group}.{axis}", presence, (name,)))
+    return draws
+
+
+def initial_draw_dependencies(affects: str) -> tuple[str, ...]:
+    """Parameters that the values drawn at reset for ``affects`` (``"gyro.x"``,
+    ``"velocity_error.down"``, see :class:`InitialDraw`) depend on.
+
+    The draws take one normal each, in order, from one stream: a draw's value depends on
+    its own sigma and on whether every draw before it is taken. So it depends on the
+    presence parameters of every draw up to the last one feeding ``affects``, on the
+    sigmas of those feeding it, and on ``seed`` and ``noise_enabled``.
+    """
+    draws = initial_draws()
+    last = max((i for i, d in enumerate(draws) if d.affects == affects), default=-1)
+    names = {p for d in draws[: last + 1] for p in d.presence}
+    names.update(p for d in draws[: last + 1] if d.affects == affects for p in d.value)
     return tuple(sorted(names)) + (("seed", "noise_enabled") if names else ())

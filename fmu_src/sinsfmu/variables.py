@@ -17,7 +17,7 @@ from __future__ import annotations
 from dataclasses import dataclass
 
 from .params import AXIS_WORDS, PARAMETER_SPECS
-from .sensors import AXES, SENSORS, initial_draw_dependencies
+from .sensors import AXES, MOTION_SOURCES, SENSORS, initial_draw_dependencies
 from .stepper import OUTPUT_NAMES
 from .truth import TRUTH_INPUTS, TRUTH_START
 from .units import UNITS, DisplayUnit, Unit
@@ -128,6 +128,40 @@ def _inputs() -> list[Variable]:
     return variables
 
 
+PARKED_TRUTH_PARAMETERS = {
+    "gyro": ("earth.g", "earth.model", "earth.rate", "latitude"),
+    "accel": ("earth.g", "earth.model", "latitude"),
+}
+"""What modes 1 and 2 take a sensor's rate and force from (:func:`sinsfmu.model.parked_truth`)."""
+SENSED_TRUTH = {
+    "gyro": tuple(f"truth.{q}.{a}" for q in ("angular_rate", "specific_force") for a in AXES),
+    "accel": tuple(f"truth.specific_force.{a}" for a in AXES),
+}
+"""The truth inputs a sensor's motion-dependent errors multiply (mode 3)."""
+EULER_DEPENDENCIES = {
+    "roll": (("north", "east"), ("truth.attitude.pitch", "truth.attitude.heading")),
+    "pitch": (("north", "east"), ("truth.attitude.heading",)),
+    "heading": (("north", "east", "down"), ("truth.attitude.pitch", "truth.attitude.heading")),
+}
+"""Each Euler-angle error: the phi axes and truth inputs it depends on in mode 3
+(:func:`sinsfmu.motion.euler_error_matrix`); modes 1 and 2 use -phi of one axis."""
+
+
+def _navigation_dependencies(kind: str, axis: str) -> tuple[str, ...]:
+    deps = (f"init.{kind}.{axis}", *initial_draw_dependencies(f"{kind}.{axis}"))
+    return deps + (("vertical_channel",) if axis == "down" and kind != "attitude_error" else ())
+
+
+def _known_motion_parameters(sensor: str, axis: str) -> tuple[str, ...]:
+    return tuple(
+        name
+        for name in (p.name for p in PARAMETER_SPECS)
+        if name.startswith(f"{sensor}.")
+        and name.split(".")[1] in {m.known for m in MOTION_SOURCES}
+        and name.split(".")[2][0] == axis
+    )
+
+
 def _output_info(name: str) -> tuple[str, str | None, str, tuple[str, ...]]:
     parts = name.split(".")
     deps: tuple[str, ...]
@@ -137,7 +171,7 @@ def _output_info(name: str) -> tuple[str, str | None, str, tuple[str, ...]]:
             None,
             "Predicted horizontal position error DRMS, sqrt(sigma north^2 + sigma east^2): the "
             "RMS of position_error.horizontal [m]",
-            (),
+            ("init.position_sigma.north", "init.position_sigma.east"),
         )
     if parts[0] == "sigma":
         unit, display = {
@@ -145,19 +179,31 @@ def _output_info(name: str) -> tuple[str, str | None, str, tuple[str, ...]]:
             "velocity": ("m/s", None),
             "position": ("m", None),
         }[parts[1]]
-        return unit, display, f"Predicted 1-sigma of the {parts[1]} error, {parts[2]} [{unit}]", ()
+        deps = (f"init.{parts[1]}_sigma.{parts[2]}",)
+        if parts[2] == "down" and parts[1] != "attitude":
+            deps += ("vertical_channel",)
+        return (
+            unit,
+            display,
+            f"Predicted 1-sigma of the {parts[1]} error, {parts[2]} [{unit}]",
+            deps,
+        )
     if parts[1] == "total_error":
-        sensor = parts[0]
+        sensor, axis = parts[0], parts[2]
         unit, display = ("rad/s", "deg/h") if sensor == "gyro" else ("m/s2", "ug")
         deps = (
-            f"{sensor}.bias.{parts[2]}",
-            f"{sensor}.bias_input.{parts[2]}",
-            f"{sensor}.noise_input.{parts[2]}",
-            *initial_draw_dependencies(sensor),
+            f"{sensor}.bias.{axis}",
+            f"{sensor}.bias_input.{axis}",
+            f"{sensor}.noise_input.{axis}",
+            *_known_motion_parameters(sensor, axis),
+            "mode",
+            *PARKED_TRUTH_PARAMETERS[sensor],
+            *SENSED_TRUTH[sensor],
+            *initial_draw_dependencies(f"{sensor}.{axis}"),
         )
         text = ("Gyro" if sensor == "gyro" else "Accelerometer") + (
-            f" error now, axis {AXIS_WORDS[parts[2]]}: bias, inputs and bias states, "
-            f"white noise excluded [{unit}]"
+            f" error now, axis {AXIS_WORDS[axis]}: bias, inputs, bias states and "
+            f"motion-dependent errors, white noise excluded [{unit}]"
         )
         return unit, display, text, deps
     kind, axis = parts
@@ -166,31 +212,42 @@ def _output_info(name: str) -> tuple[str, str | None, str, tuple[str, ...]]:
             "m",
             None,
             "Horizontal position error sqrt(north^2 + east^2) [m]",
-            ("init.position_error.north", "init.position_error.east"),
+            _navigation_dependencies(kind, "north") + _navigation_dependencies(kind, "east"),
         )
-    if kind == "attitude_error":
-        phi_axis = {"roll": "north", "pitch": "east", "heading": "down"}.get(axis, axis)
+    if kind == "attitude_error" and axis in EULER_DEPENDENCIES:
+        phi_axes, truth = EULER_DEPENDENCIES[axis]
+        phi_axis = {"roll": "north", "pitch": "east", "heading": "down"}[axis]
         text = (
-            f"Attitude error phi, {axis} [rad]"
-            if axis == phi_axis
-            else f"{axis.capitalize()} error, computed minus true (= -phi {phi_axis}) [rad]"
+            f"{axis.capitalize()} error, computed minus true: -phi {phi_axis} when level and "
+            "north-facing (modes 1, 2), at the true attitude in mode 3 [rad]"
         )
-        deps = (f"init.attitude_error.{phi_axis}",)
-        return "rad", "deg", text, deps
-    unit = "m/s" if kind == "velocity_error" else "m"
-    deps = (f"init.{kind}.{axis}",)
-    if axis == "down":
-        deps += ("vertical_channel",)
-    return unit, None, f"{kind.replace('_', ' ').capitalize()}, {axis} [{unit}]", deps
+        deps = tuple(d for a in phi_axes for d in _navigation_dependencies(kind, a))
+        return "rad", "deg", text, (*deps, "mode", *truth)
+    unit = {"attitude_error": "rad", "velocity_error": "m/s", "position_error": "m"}[kind]
+    display = "deg" if kind == "attitude_error" else None
+    text = (
+        f"Attitude error phi, {axis} [rad]"
+        if kind == "attitude_error"
+        else f"{kind.replace('_', ' ').capitalize()}, {axis} [{unit}]"
+    )
+    return unit, display, text, _navigation_dependencies(kind, axis)
 
 
 def _outputs() -> list[Variable]:
     variables = []
     for name in OUTPUT_NAMES:
         unit, display, text, deps = _output_info(name)
+        unique = tuple(dict.fromkeys(deps))  # each once, in order of first mention
         variables.append(
             Variable(
-                name, "Real", "output", "continuous", text, unit, display, initial_dependencies=deps
+                name,
+                "Real",
+                "output",
+                "continuous",
+                text,
+                unit,
+                display,
+                initial_dependencies=unique,
             )
         )
     return variables
