@@ -275,8 +275,11 @@ def initial_draws() -> list[InitialDraw]:
             draws += [InitialDraw(f"{sensor}.{axis}", presence, value) for axis in AXES]
     for motion in MOTION_SOURCES:
         for sensor in motion.sensors:
-            name = (f"{sensor}.{motion.sigma}",)
-            draws += [InitialDraw(f"{sensor}.{AXES[i]}", name, name) for i, _ in motion.elements]
+            sigma_name = (f"{sensor}.{motion.sigma}",)
+            draws += [
+                InitialDraw(f"{sensor}.{AXES[i]}", sigma_name, sigma_name)
+                for i, _ in motion.elements
+            ]
     for group, sigma in NAV_INITIAL:
         for axis in ("north", "east", "down"):
             name = f"init.{sigma}.{axis}"
