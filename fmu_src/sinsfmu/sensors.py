@@ -270,7 +270,7 @@ def initial_draws() -> list[InitialDraw]:
         if source.initial_sigma is None:
             continue
         for sensor in SENSORS:
-            presence = (sensor_parameter_name(sensor, source.present_if),)
+            presence: tuple[str, ...] = (sensor_parameter_name(sensor, source.present_if),)
             value = (sensor_parameter_name(sensor, source.initial_sigma),)
             draws += [InitialDraw(f"{sensor}.{axis}", presence, value) for axis in AXES]
     for motion in MOTION_SOURCES:
