@@ -127,8 +127,8 @@ class Trajectory:
         if np.any(steps <= 0.0):
             i = int(np.argmax(steps <= 0.0)) + 1
             raise ValueError(
-                f"Trajectory: time must increase strictly: time[{i}] = {self.time[i]!r} s "
-                f"follows time[{i - 1}] = {self.time[i - 1]!r} s"
+                f"Trajectory: time must increase strictly: time[{i}] = {float(self.time[i])!r} s "
+                f"follows time[{i - 1}] = {float(self.time[i - 1])!r} s"
             )
         for name, values, index in (
             ("latitude", self.latitude, None),
@@ -139,7 +139,7 @@ class Trajectory:
                 row = int(outside[0])
                 cell = _cell(name, (row,) if index is None else (row, index))
                 raise ValueError(
-                    f"Trajectory: {cell} = {values[row]!r} rad is not within (-pi/2, pi/2)"
+                    f"Trajectory: {cell} = {float(values[row])!r} rad is not within (-pi/2, pi/2)"
                 )
         truth = np.column_stack(
             (
@@ -180,7 +180,9 @@ class Trajectory:
         tolerance = _ZOH_TOLERANCE * max(1.0, abs(t))
         i = int(np.searchsorted(self.time, t + tolerance, side="right")) - 1
         if i < 0:
-            raise ValueError(f"t = {t!r} s is before the trajectory's start {self.time[0]!r} s")
+            raise ValueError(
+                f"t = {float(t)!r} s is before the trajectory's start {float(self.time[0])!r} s"
+            )
         return i
 
     def sample_at(self, t: float) -> tuple[float, ...]:
@@ -790,9 +792,10 @@ def read_csv(path: str | Path, earth: EarthModel | None = None) -> Trajectory:
     steps = np.diff(col["time_s"])
     if np.any(~(steps > 0.0)):
         i = int(np.argmax(~(steps > 0.0)))
+        now, before = float(col["time_s"][i + 1]), float(col["time_s"][i])
         raise ValueError(
-            f"{path}: time_s must increase strictly: line {rows[i + 1][0]} "
-            f"({col['time_s'][i + 1]!r} s) follows line {rows[i][0]} ({col['time_s'][i]!r} s)"
+            f"{path}: time_s must increase strictly: line {rows[i + 1][0]} ({now!r} s) "
+            f"follows line {rows[i][0]} ({before!r} s)"
         )
     for name in _DEGREES & set(names):
         col[name] = np.radians(col[name])
