@@ -11,9 +11,10 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from .discretize import discretise
-from .model import ERROR_STATE_NAMES, build_system, known_bias
-from .params import SinsParameters
+from .discretize import Discretisation, discretise
+from .model import ERROR_STATE_NAMES, LinearSystem, assemble, known_bias, structure, truth_vector
+from .params import SinsParameters, validate
+from .trajectory import Trajectory, truth_samples
 
 
 @dataclass(frozen=True)
@@ -50,6 +51,7 @@ def run_ensemble(
     *,
     record_every: int = 1,
     seed: int | None = None,
+    trajectory: Trajectory | None = None,
 ) -> EnsembleResult:
     """Propagate ``runs`` independent runs for ``n_steps`` steps of ``step`` [s].
 
@@ -68,27 +70,37 @@ def run_ensemble(
         Keep every ``record_every``-th step (and t = 0).
     seed
         Seed of ``numpy.random.default_rng``.
+    trajectory
+        Mode 3: the true trajectory, its sample held over each step (the run starts at its
+        first sample; :func:`sinsfmu.trajectory.held_samples`). A step whose sample
+        repeats reuses the discretisation.
     """
     if runs < 2:
         raise ValueError(f"runs must be >= 2, got {runs}")
     if n_steps < 0 or record_every < 1:
         raise ValueError("n_steps must be >= 0 and record_every >= 1")
-    system = build_system(params)
-    d = discretise(system, step)
+    validate(params)
+    samples = truth_samples(params, trajectory, step, n_steps)
+    shape = structure(params)
+    first = None if trajectory is None else trajectory.truth(0)
+    system = assemble(shape, params, truth_vector(params, first))
     n = system.n_states
     rng = np.random.default_rng(seed)
-    noisy = np.flatnonzero(np.any(d.sqrt_qd != 0.0, axis=0))
-    m = noisy.size
+    u = np.array(known_bias(params), dtype=float)
     # State-major layout: column j is run j. One matmul per step: z+ = [Phi S] [z; n] + c.
-    transition = np.hstack([d.phi, d.sqrt_qd[:, noisy]])
-    buffers = [np.empty((n + m, runs)), np.empty((n + m, runs))]
+    buffers = [np.empty((2 * n, runs)), np.empty((2 * n, runs))]
     current = buffers[0]
     current[:n] = system.initial_mean[:, None]
     current[:n] += system.initial_sigma[:, None] * rng.standard_normal((n, runs))
-    u = np.array(known_bias(params), dtype=float)
-    drift = (d.gamma @ u)[:, None]
-    has_drift = bool(np.any(drift))
 
+    def stepping(system: LinearSystem) -> tuple[Discretisation, np.ndarray, int, np.ndarray]:
+        d = discretise(system, step)
+        noisy = np.flatnonzero(np.any(d.sqrt_qd != 0.0, axis=0))
+        transition = np.hstack([d.phi, d.sqrt_qd[:, noisy]])
+        drift = (d.gamma @ (u + system.known_motion))[:, None]
+        return d, transition, noisy.size, drift
+
+    d, transition, m, drift = stepping(system)
     kept = np.flatnonzero(system.error_index >= 0)
     rows = system.error_index[kept]
     n_rec = n_steps // record_every + 1
@@ -102,16 +114,25 @@ def run_ensemble(
         sigma[k, kept] = np.sqrt(np.maximum(np.diagonal(cov)[rows], 0.0))
 
     record(0, current, p)
+    held = 0  # the sample the discretisation is of
+    pending = 0  # covariance steps of the current discretisation not yet taken
     for i in range(1, n_steps + 1):
+        if samples is not None and samples.index[i - 1] != held:
+            for _ in range(pending):
+                p = d.phi @ p @ d.phi.T + d.qd
+            pending = 0
+            held = int(samples.index[i - 1])
+            d, transition, m, drift = stepping(assemble(shape, params, samples.truth[i - 1]))
         nxt = buffers[i % 2]
         if m:
-            rng.standard_normal(out=current[n:])
-        np.matmul(transition, current, out=nxt[:n])
-        if has_drift:
-            nxt[:n] += drift
+            rng.standard_normal(out=current[n : n + m])
+        np.matmul(transition, current[: n + m], out=nxt[:n])
+        nxt[:n] += drift
         current = nxt
+        pending += 1
         if i % record_every == 0:
-            for _ in range(record_every):
+            for _ in range(pending):
                 p = d.phi @ p @ d.phi.T + d.qd
+            pending = 0
             record(i // record_every, current, p)
     return EnsembleResult(time=times, errors=errors, predicted_sigma=sigma)

@@ -20,9 +20,10 @@ import numpy as np
 
 from .discretize import canonical_step
 from .ensemble_normals import normals_for_seeds
-from .model import known_bias
 from .params import SinsParameters
-from .stepper import _HORIZONTAL, _PREDICTED, OUTPUT_NAMES, Stepper, _output_maps
+from .stepper import _HORIZONTAL, _PREDICTED, OUTPUT_NAMES, Stepper
+from .trajectory import Trajectory, truth_samples
+from .truth import TRUTH_INPUT_NAMES
 from .variables import INPUTS, external_errors
 
 CHUNK_STEPS = 256
@@ -45,6 +46,7 @@ def run_seeded_ensemble(
     *,
     record_every: int = 1,
     inputs: dict[str, float] | None = None,
+    trajectory: Trajectory | None = None,
 ) -> np.ndarray:
     """The FMU's outputs for every seed at the recorded steps: (runs, times, outputs).
 
@@ -62,28 +64,32 @@ def run_seeded_ensemble(
         Record every K-th step (and t = 0 and the last step, :func:`recorded_steps`).
     inputs
         Constant FMU inputs [SI] by name (``gyro.bias_input.x`` ...), held over the run.
+    trajectory
+        Mode 3: the true trajectory, its sample held over each step as the FMU's
+        ``truth.*`` inputs (the run starts at its first sample).
     """
     keys = np.asarray(seeds, dtype=np.uint64)
     runs = keys.shape[0]
     recorded = recorded_steps(n_steps, record_every)
+    samples = truth_samples(params, trajectory, step, n_steps)
     reference = Stepper(params.with_values(noise_enabled=False, seed=0))
+    if trajectory is not None:
+        reference.set_truth(trajectory.truth(0))
     system = reference.system
     n = system.n_states
     given = dict(inputs or {})
     unknown = sorted(set(given) - {v.name for v in INPUTS})
     if unknown or not all(math.isfinite(value) for value in given.values()):
         raise ValueError(f"inputs must be finite values of FMU inputs, got {given!r}")
-    external = external_errors([float(given.get(v.name, 0.0)) for v in INPUTS])
+    if any(name in given for name in TRUTH_INPUT_NAMES):
+        raise ValueError("the truth.* inputs come from a trajectory, not from inputs")
+    external = external_errors([float(given.get(v.name, v.start or 0.0)) for v in INPUTS])
     reference.set_external(external)
-    u = np.array(known_bias(params)) + np.array(external)
     h = canonical_step(step)
-    transition = reference.cache.get(h).transition
-    c, d = _output_maps(system)
     v = np.zeros((2 * n + 6, runs))  # [z; u; n] of every run, one column a run
     v[:n] = system.initial_mean[:, None]
-    v[n : n + 6] = u[:, None]
     noisy = bool(params.noise_enabled)
-    random_init = np.flatnonzero(system.initial_sigma > 0.0)
+    random_init = system.initial_draw_order()
     position = 0
     if noisy and random_init.size:
         draws = normals_for_seeds(keys, 0, random_init.size).T
@@ -93,11 +99,13 @@ def run_seeded_ensemble(
     out = np.empty((runs, recorded.size, len(OUTPUT_NAMES)))
 
     def record(k: int) -> None:
-        linear = c @ v[:n] + (d @ u)[:, None]
+        # the reference's output map and u: those of the truth held over the last step
+        linear = reference.output_map @ v[: n + 6]
         out[:, k, :_HORIZONTAL] = linear.T
         out[:, k, _HORIZONTAL] = np.hypot(linear[9], linear[10])
         out[:, k, _PREDICTED] = reference.outputs()[_PREDICTED]
 
+    v[n : n + 6] = reference.held_input[:, None]
     record(0)  # recorded_steps starts at step 0
     next_record = 1
     block = np.empty((0, n, runs))
@@ -110,7 +118,10 @@ def run_seeded_ensemble(
             position += count * n
         if noisy:
             v[n + 6 :] = block[j]
-        v[:n] = transition @ v
+        if samples is not None:
+            reference.set_truth(samples.truth[i - 1])
+        v[n : n + 6] = reference.held_input[:, None]
+        v[:n] = reference.cache.get(h).transition @ v
         reference.step(h)
         if next_record < recorded.size and recorded[next_record] == i:
             record(next_record)

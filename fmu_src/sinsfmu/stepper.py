@@ -179,6 +179,18 @@ class Stepper:
         self._v_next[n : n + 6] = u
 
     @property
+    def output_map(self) -> np.ndarray:
+        """``[C D]``: linear outputs = ``[C D] @ [z; u]`` at the current truth (a view)."""
+        return self._cd
+
+    @property
+    def held_input(self) -> np.ndarray:
+        """u of the next step, gyro x y z [rad/s] then accel x y z [m/s^2]: known biases,
+        known motion-dependent errors and the external inputs (a view)."""
+        n = self.n_states
+        return self._v[n : n + 6]
+
+    @property
     def truth(self) -> tuple[float, ...]:
         """The truth vector the model is at (mode 3; :data:`TRUTH_INPUT_NAMES` order, SI)."""
         return self._truth

@@ -57,6 +57,7 @@ from pathlib import Path
 import numpy as np
 
 from .earth import EarthModel
+from .params import MOVING, SinsParameters
 from .truth import N_TRUTH
 
 # --------------------------------------------------------------------------------------
@@ -818,3 +819,39 @@ def read_csv(path: str | Path, earth: EarthModel | None = None) -> Trajectory:
         triple("specific_force_x_mps2", "specific_force_y_mps2", "specific_force_z_mps2"),
         triple("angular_rate_x_dps", "angular_rate_y_dps", "angular_rate_z_dps"),
     )
+
+
+# --------------------------------------------------------------------------------------
+# Driving a run
+
+
+@dataclass(frozen=True)
+class HeldSamples:
+    """The trajectory sample held over each step of a run (zero-order hold).
+
+    ``index`` (n_steps,): the sample held over step i (from ``i * step`` to ``(i + 1) *
+    step`` after the trajectory's first sample); ``truth`` (n_steps, 14) its truth vector.
+    """
+
+    index: np.ndarray
+    truth: np.ndarray
+
+
+def held_samples(trajectory: Trajectory, step: float, n_steps: int) -> HeldSamples:
+    """The samples a master holds over ``n_steps`` steps of ``step`` [s] that start at the
+    trajectory's first sample (as an FMU's ``truth.*`` inputs are held over a step)."""
+    start = float(trajectory.time[0])
+    index = np.array([trajectory.index_at(start + i * step) for i in range(n_steps)], dtype=np.intp)
+    return HeldSamples(index, trajectory.truth_matrix()[index])
+
+
+def truth_samples(
+    params: SinsParameters, trajectory: Trajectory | None, step: float, n_steps: int
+) -> HeldSamples | None:
+    """:func:`held_samples` for a run of ``params``, which must be in mode 3 when a
+    trajectory is given (None without one)."""
+    if trajectory is None:
+        return None
+    if params.mode != MOVING:
+        raise ValueError(f"a trajectory drives mode 3 (moving); mode is {params.mode}")
+    return held_samples(trajectory, step, n_steps)
