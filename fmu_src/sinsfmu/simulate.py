@@ -17,6 +17,8 @@ import numpy as np
 
 from .params import SinsParameters
 from .stepper import OUTPUT_NAMES
+from .trajectory import Trajectory, truth_samples
+from .truth import TRUTH_INPUT_NAMES
 from .variables import BY_NAME
 
 PROGRESS_MIN_STEPS = 50_000
@@ -144,12 +146,15 @@ def run_fmu(
     *,
     inputs: dict[str, float] | None = None,
     progress: bool = True,
+    trajectory: Trajectory | None = None,
 ) -> SimulationResult:
     """Simulate ``fmu`` (file or extracted directory) from 0 to ``stop`` [s] in steps of
-    ``step`` [s] with the parameters ``params`` and constant ``inputs`` [SI]."""
+    ``step`` [s] with the parameters ``params`` and constant ``inputs`` [SI]; in mode 3 the
+    ``truth.*`` inputs follow ``trajectory``, its sample held over each step."""
     import fmpy
 
     n_steps = steps_of(stop, step)
+    signals = None if trajectory is None else truth_signals(params, trajectory, step, n_steps)
     callback, bar = _progress_callback(stop, n_steps) if progress else (None, None)
     try:
         result = fmpy.simulate_fmu(
@@ -160,11 +165,29 @@ def run_fmu(
             start_values=start_values(params, inputs),
             output=list(OUTPUT_NAMES),
             step_finished=callback,
+            input=signals,
         )
     finally:
         if bar is not None:
             bar.close()
     return from_fmpy(result, params, inputs, step)
+
+
+def truth_signals(
+    params: SinsParameters, trajectory: Trajectory, step: float, n_steps: int
+) -> np.ndarray:
+    """FMPy's ``input`` table for the ``truth.*`` inputs: one row per communication point
+    ``k * step`` [s] with the sample held over that step (FMPy interpolates between rows,
+    so a row at every point makes the hold exact)."""
+    held = truth_samples(params, trajectory, step, n_steps)
+    assert held is not None
+    dtype = [("time", np.float64)] + [(name, np.float64) for name in TRUTH_INPUT_NAMES]
+    table = np.zeros(n_steps + 1, dtype=dtype)
+    table["time"] = np.arange(n_steps + 1) * step
+    truth = np.vstack([held.truth, held.truth[-1:]]) if n_steps else trajectory.truth_matrix()[:1]
+    for k, name in enumerate(TRUTH_INPUT_NAMES):
+        table[name] = truth[:, k]
+    return table
 
 
 def from_fmpy(
