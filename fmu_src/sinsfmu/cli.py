@@ -17,10 +17,12 @@ from pathlib import Path
 from typing import TYPE_CHECKING, Any
 
 from . import __version__
+from .params import MOVING
 from .simulate import CONFIRM_STEPS
 
 if TYPE_CHECKING:
     from .params import SinsParameters
+    from .trajectory import Trajectory
 
 
 def _error(message: object) -> int:
@@ -78,6 +80,38 @@ def _parameters(
     return resolve_parameters(_preset_name(args), settings, seed), settings.inputs
 
 
+DEFAULT_STOP = 180.0
+"""Stop time [s] without --stop or --trajectory (the paper's horizon)."""
+
+
+def _trajectory(
+    args: argparse.Namespace, params: SinsParameters, inputs: dict[str, float]
+) -> tuple[SinsParameters, Trajectory | None, float]:
+    """(parameters, trajectory, stop [s]) of a run: with ``--trajectory FILE.csv`` the run
+    is mode 3 along it, stopping at its end unless ``--stop`` says earlier."""
+    if args.trajectory is None:
+        return params, None, DEFAULT_STOP if args.stop is None else args.stop
+    from .model import earth_model
+    from .trajectory import read_csv
+
+    truth = sorted(name for name in inputs if name.startswith("truth."))
+    if truth:
+        raise ValueError(f"--trajectory gives the truth inputs; do not --set {', '.join(truth)}")
+    chosen = [item.split("=", 1)[1] for item in args.set or [] if item.split("=", 1)[0] == "mode"]
+    if chosen and params.mode != MOVING:
+        raise ValueError(f"--trajectory drives mode 3 (moving); --set mode={chosen[-1]} says else")
+    params = params.with_values(mode=MOVING)
+    trajectory = read_csv(args.trajectory, earth_model(params))
+    if args.stop is None:
+        return params, trajectory, trajectory.duration
+    if args.stop > trajectory.duration * (1.0 + 1e-9):
+        raise ValueError(
+            f"--stop {args.stop:g} s is past the end of {args.trajectory} "
+            f"({trajectory.duration:g} s)"
+        )
+    return params, trajectory, args.stop
+
+
 def _check_record_every(k: int) -> int:
     """``--record-every K`` as given, if it is >= 1; ValueError otherwise."""
     if k < 1:
@@ -106,7 +140,8 @@ def _cmd_simulate(args: argparse.Namespace) -> int:
 
     try:
         params, inputs = _parameters(args, args.seed)
-        check_run_size(args.stop, args.step, args.yes)
+        params, trajectory, stop = _trajectory(args, params, inputs)
+        check_run_size(stop, args.step, args.yes)
         _check_record_every(args.record_every)
         _check_output(args.csv, "--csv")
         _check_output(args.plot, "--plot", ".png")
@@ -114,7 +149,7 @@ def _cmd_simulate(args: argparse.Namespace) -> int:
     except (ValueError, KeyError, FileNotFoundError, RuntimeError) as exc:
         return _error(exc)
     try:
-        result = run_fmu(fmu, params, args.stop, args.step, inputs=inputs)
+        result = run_fmu(fmu, params, stop, args.step, inputs=inputs, trajectory=trajectory)
     except Exception as exc:  # FMPy raises plain Exceptions for FMI errors
         return _error(f"simulation failed: {exc}")
     print(simulation_summary(result))
@@ -174,14 +209,15 @@ def _cmd_montecarlo(args: argparse.Namespace) -> int:
     engine = args.engine or ("fmu" if args.fmu else "ensemble")
     try:
         params, inputs = _parameters(args)
+        params, trajectory, stop = _trajectory(args, params, inputs)
         check_runs(args.runs, args.seed0)
         if args.workers < 1:
             raise ValueError(f"--workers must be >= 1, got {args.workers}")
         if args.fmu and engine != "fmu":
             raise ValueError("--fmu runs the FMU itself: it needs --engine fmu")
-        check_whole_steps(args.stop, args.step)
+        check_whole_steps(stop, args.step)
         if args.record_every is None:
-            every = record_every_for(args.stop, args.step)
+            every = record_every_for(stop, args.step)
         else:
             every = _check_record_every(args.record_every)
         _check_output(args.out, "--out", ".nc")
@@ -191,7 +227,7 @@ def _cmd_montecarlo(args: argparse.Namespace) -> int:
         fmu = ensure_fmu(args.fmu) if engine == "fmu" else None
     except (ValueError, KeyError, FileNotFoundError, RuntimeError) as exc:
         return _error(exc)
-    n_steps = steps_of(args.stop, args.step)
+    n_steps = steps_of(stop, args.step)
     print(
         f"{args.runs} runs x {n_steps} steps of {args.step:g} s, engine {engine}; recording "
         f"every {every}-th step and the last ({recorded_steps(n_steps, every).size} times "
@@ -204,12 +240,13 @@ def _cmd_montecarlo(args: argparse.Namespace) -> int:
             engine=engine,
             fmu=fmu,
             record_every=every,
-            stop=args.stop,
+            stop=stop,
             step=args.step,
             seed0=args.seed0,
             inputs=inputs,
             workers=args.workers,
             scheduler=args.scheduler,
+            trajectory=trajectory,
         )
     except ValueError as exc:
         return _error(exc)
@@ -402,7 +439,20 @@ def make_parser() -> argparse.ArgumentParser:
     sim = commands.add_parser("simulate", help="run the FMU through FMPy and summarise")
     sim.add_argument("--fmu", type=Path, default=None, help=fmu_help)
     _add_model_options(sim)
-    sim.add_argument("--stop", type=float, default=180.0, help="stop time [s] (180)")
+    sim.add_argument(
+        "--stop",
+        type=float,
+        default=None,
+        help="stop time [s] (180; with --trajectory: its end)",
+    )
+    sim.add_argument(
+        "--trajectory",
+        type=Path,
+        default=None,
+        metavar="FILE.csv",
+        help="mode 3 along this trajectory (its columns: sinsfmu.trajectory; "
+        "examples/trajectories/*.csv)",
+    )
     sim.add_argument("--step", type=float, default=0.01, help="communication step [s] (0.01)")
     sim.add_argument("--seed", type=int, default=None, help="random seed (the FMU's `seed`)")
     sim.add_argument("--csv", type=Path, default=None, help="write all outputs vs time")
@@ -470,7 +520,20 @@ def make_parser() -> argparse.ArgumentParser:
     )
     mc.add_argument("--fmu", type=Path, default=None, help="FMU file for --engine fmu")
     _add_model_options(mc)
-    mc.add_argument("--stop", type=float, default=180.0, help="stop time [s] (180)")
+    mc.add_argument(
+        "--stop",
+        type=float,
+        default=None,
+        help="stop time [s] (180; with --trajectory: its end)",
+    )
+    mc.add_argument(
+        "--trajectory",
+        type=Path,
+        default=None,
+        metavar="FILE.csv",
+        help="mode 3 along this trajectory (its columns: sinsfmu.trajectory; "
+        "examples/trajectories/*.csv)",
+    )
     mc.add_argument("--step", type=float, default=0.01, help="communication step [s] (0.01)")
     mc.add_argument(
         "--record-every",

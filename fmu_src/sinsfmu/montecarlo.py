@@ -31,8 +31,9 @@ import numpy as np
 
 from .params import SEED_MAX, SinsParameters
 from .seeded_ensemble import recorded_steps
-from .simulate import is_whole_number_of_steps, start_values, steps_of
+from .simulate import is_whole_number_of_steps, start_values, steps_of, truth_signals
 from .stepper import OUTPUT_NAMES
+from .trajectory import Trajectory
 from .variables import BY_NAME
 
 ERROR_SIGMA_PAIRS = tuple(
@@ -76,8 +77,10 @@ def run_seed(
     step: float,
     record_every: int,
     seed: int,
+    signals: np.ndarray | None = None,
 ) -> np.ndarray:
-    """One FMU run: outputs (:data:`OUTPUT_NAMES` order) at the recorded steps.
+    """One FMU run: outputs (:data:`OUTPUT_NAMES` order) at the recorded steps; ``signals``
+    is FMPy's input table of the ``truth.*`` inputs (mode 3, :func:`truth_signals`).
 
     Returns an array (n_times, n_outputs) [SI] at :func:`recorded_steps`.
     """
@@ -91,6 +94,7 @@ def run_seed(
         output_interval=step,
         start_values={**values, "seed": int(seed)},
         output=list(OUTPUT_NAMES),
+        input=signals,
     )
     rows = result[recorded_steps(n_steps, record_every)]
     return np.column_stack([np.asarray(rows[name], dtype=float) for name in OUTPUT_NAMES])
@@ -103,6 +107,7 @@ def run_chunk(
     step: float,
     record_every: int,
     inputs: dict[str, float],
+    trajectory: Trajectory | None = None,
 ) -> np.ndarray:
     """The seeded ensemble of ``seeds``: (runs, n_times, n_outputs) [SI] at the recorded
     steps (a Dask task: the parameters travel as ``SinsParameters.flat()``)."""
@@ -111,7 +116,13 @@ def run_chunk(
     params = SinsParameters.from_flat(flat)
     n_steps = steps_of(stop, step)
     return run_seeded_ensemble(
-        params, seeds, step, n_steps, record_every=record_every, inputs=inputs
+        params,
+        seeds,
+        step,
+        n_steps,
+        record_every=record_every,
+        inputs=inputs,
+        trajectory=trajectory,
     )
 
 
@@ -231,6 +242,7 @@ def run_montecarlo(
     scheduler: str | None = None,
     record_every: int | None = None,
     progress: bool = True,
+    trajectory: Trajectory | None = None,
 ) -> Any:
     """``runs`` runs with seeds ``seed0 .. seed0 + runs - 1``; an xarray Dataset.
 
@@ -254,6 +266,9 @@ def run_montecarlo(
     record_every
         Keep every k-th step, t = 0 and the last step (default: about
         :data:`MAX_RECORDED_TIMES` times per run).
+    trajectory
+        Mode 3: the true trajectory every run follows (the ``truth.*`` inputs, its sample
+        held over each step).
     """
     import xarray as xr
     from dask.distributed import as_completed
@@ -274,6 +289,13 @@ def run_montecarlo(
             assert fmu is not None
             shared = client.scatter(Path(fmu).read_bytes(), broadcast=True)
             values = start_values(params, inputs)
+            signals = (
+                None
+                if trajectory is None
+                else client.scatter(
+                    truth_signals(params, trajectory, step, n_steps, inputs), broadcast=True
+                )
+            )
             futures = client.map(
                 run_seed,
                 [shared] * runs,
@@ -282,6 +304,7 @@ def run_montecarlo(
                 [step] * runs,
                 [every] * runs,
                 seeds,
+                [signals] * runs,
                 pure=False,
             )
             sizes = [1] * runs
@@ -291,7 +314,15 @@ def run_montecarlo(
             flat = params.flat()
             futures = [
                 client.submit(
-                    run_chunk, flat, chunk, stop, step, every, dict(inputs or {}), pure=False
+                    run_chunk,
+                    flat,
+                    chunk,
+                    stop,
+                    step,
+                    every,
+                    dict(inputs or {}),
+                    trajectory,
+                    pure=False,
                 )
                 for chunk in chunks
             ]
@@ -342,6 +373,10 @@ def run_montecarlo(
         recorded="t = 0, every record_every-th step and the last step",
         engine=engine,
         seed0=seed0,
+        trajectory="none"
+        if trajectory is None
+        else f"{len(trajectory)} samples, "
+        f"{trajectory.duration:g} s (truth.* inputs held over each step)",
     )
     return xr.Dataset(
         variables,

@@ -18,8 +18,7 @@ import numpy as np
 from .params import SinsParameters
 from .stepper import OUTPUT_NAMES
 from .trajectory import Trajectory, truth_samples
-from .truth import TRUTH_INPUT_NAMES
-from .variables import BY_NAME
+from .variables import BY_NAME, INPUTS
 
 PROGRESS_MIN_STEPS = 50_000
 """Show a progress bar for runs of more steps than this (about 2 s through FMPy)."""
@@ -154,7 +153,9 @@ def run_fmu(
     import fmpy
 
     n_steps = steps_of(stop, step)
-    signals = None if trajectory is None else truth_signals(params, trajectory, step, n_steps)
+    signals = (
+        None if trajectory is None else truth_signals(params, trajectory, step, n_steps, inputs)
+    )
     callback, bar = _progress_callback(stop, n_steps) if progress else (None, None)
     try:
         result = fmpy.simulate_fmu(
@@ -174,19 +175,27 @@ def run_fmu(
 
 
 def truth_signals(
-    params: SinsParameters, trajectory: Trajectory, step: float, n_steps: int
+    params: SinsParameters,
+    trajectory: Trajectory,
+    step: float,
+    n_steps: int,
+    inputs: dict[str, float] | None = None,
 ) -> np.ndarray:
-    """FMPy's ``input`` table for the ``truth.*`` inputs: one row per communication point
-    ``k * step`` [s] with the sample held over that step (FMPy interpolates between rows,
-    so a row at every point makes the hold exact)."""
+    """FMPy's ``input`` table: every FMU input, one row per communication point ``k * step``
+    [s]; the ``truth.*`` inputs hold the trajectory's sample over each step (FMPy
+    interpolates between rows, so a row at every point makes the hold exact), the others
+    are ``inputs`` or their start values."""
     held = truth_samples(params, trajectory, step, n_steps)
     assert held is not None
-    dtype = [("time", np.float64)] + [(name, np.float64) for name in TRUTH_INPUT_NAMES]
-    table = np.zeros(n_steps + 1, dtype=dtype)
+    names = [v.name for v in INPUTS]
+    table = np.zeros(n_steps + 1, dtype=[("time", np.float64)] + [(n, np.float64) for n in names])
     table["time"] = np.arange(n_steps + 1) * step
     truth = np.vstack([held.truth, held.truth[-1:]]) if n_steps else trajectory.truth_matrix()[:1]
-    for k, name in enumerate(TRUTH_INPUT_NAMES):
-        table[name] = truth[:, k]
+    for var in INPUTS:
+        if var.truth_index >= 0:
+            table[var.name] = truth[:, var.truth_index]
+        else:
+            table[var.name] = float((inputs or {}).get(var.name, var.start or 0.0))
     return table
 
 
