@@ -108,14 +108,21 @@ def _exact_step(system: LinearSystem, h: float) -> tuple[np.ndarray, np.ndarray,
     qc_scale = float(np.max(np.abs(qc))) if qc.size else 0.0
     if qc_scale == 0.0:
         return phi, gamma, np.zeros((n, n))
+    # States that noise never reaches (random constants: no dynamics, no noise) have no
+    # row or column in Qd: Van Loan over the others only, exactly the same Qd, smaller.
+    moving = np.flatnonzero(np.any(system.F != 0.0, axis=1) | np.any(qc != 0.0, axis=1))
+    f = system.F[np.ix_(moving, moving)]
     # Van Loan is linear in Qc: exponentiate with Qc scaled to O(1) so its block is not lost
     # in rounding next to F's, then scale back.
-    van_loan = np.zeros((2 * n, 2 * n))
-    van_loan[:n, :n] = -system.F * h
-    van_loan[:n, n:] = (qc / qc_scale) * h
-    van_loan[n:, n:] = system.F.T * h
+    m = moving.size
+    van_loan = np.zeros((2 * m, 2 * m))
+    van_loan[:m, :m] = -f * h
+    van_loan[:m, m:] = (qc[np.ix_(moving, moving)] / qc_scale) * h
+    van_loan[m:, m:] = f.T * h
     exp_vl = expm(van_loan)
-    return phi, gamma, phi @ exp_vl[:n, n:] * qc_scale
+    qd = np.zeros((n, n))
+    qd[np.ix_(moving, moving)] = phi[np.ix_(moving, moving)] @ exp_vl[:m, m:] * qc_scale
+    return phi, gamma, qd
 
 
 def discretise(system: LinearSystem, step: float) -> Discretisation:
