@@ -58,6 +58,7 @@ CONNECTIONS = (
     ),
 )
 UNITS = {
+    "rad": {"rad": 1},
     "rad/s": {"rad": 1, "s": -1},
     "m/s2": {"m": 1, "s": -2},
     "m": {"m": 1},
