@@ -10,6 +10,8 @@ Usage: ``python examples/system/build_system.py OUT_DIR [--preset NAME] [--sins-
     OUT_DIR/SinsSystem.ssp            zip of SystemStructure.ssd + resources/
     OUT_DIR/SinsContainer.fmu         the system as one FMU container (fmu_manipulation_toolbox)
     OUT_DIR/resources/{ImuThermalBias,SinsErrors,NavOutput}.fmu, <preset>.ssv
+    OUT_DIR/vehicle/                  the vehicle system (vehicle_system.py): trajectory
+                                      generator -> SinsErrors (mode 3) -> navigation output
 """
 
 from __future__ import annotations
@@ -174,6 +176,13 @@ def main(argv: Sequence[str] | None = None) -> int:
     args = parser.parse_args(argv)
     files = build_system(args.out_dir, preset=args.preset, sins_fmu=args.sins_fmu)
     for path in (files.ssp, files.ssd, files.osp, files.presets_ssd, files.container):
+        print(path)
+    from vehicle_system import build_vehicle_system
+
+    vehicle = build_vehicle_system(
+        files.directory / "vehicle", preset=args.preset, sins_fmu=files.fmus["sins"]
+    )
+    for path in (vehicle.ssp, vehicle.ssd, vehicle.osp):
         print(path)
     return 0
 

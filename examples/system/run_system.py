@@ -1,12 +1,15 @@
-"""Run the SinsErrors system four ways and compare: libcosim from the .ssp, libcosim from
-OspSystemStructure.xml, the FMPy master (:mod:`system_master`) from the same .ssp, and the
-FMU container (SinsContainer.fmu, :mod:`system_container`) in FMPy.
+"""Run the SinsErrors systems and compare. The thermal system four ways: libcosim from the
+.ssp, libcosim from OspSystemStructure.xml, the FMPy master (:mod:`system_master`) from the
+same .ssp, and the FMU container (SinsContainer.fmu, :mod:`system_container`) in FMPy. The
+vehicle system (:mod:`vehicle_system`, in ``BUILD_DIR/vehicle``) three ways: libcosim from
+VehicleSystem.ssp and from OspVehicleStructure.xml, and the FMPy master.
 
-Usage: ``python examples/system/run_system.py BUILD_DIR [--steps N] [--csv FILE]``
-(``BUILD_DIR`` as made by build_system.py; built there first if it has no SinsSystem.ssp).
-Writes one CSV per run (``results_<run>.csv``: time [s] then ``<instance>.<variable>``
-columns, SI units) and prints the largest absolute and relative difference of each libcosim
-run from the FMPy run.
+Usage: ``python examples/system/run_system.py BUILD_DIR [--steps N] [--system
+thermal|vehicle|both]`` (``BUILD_DIR`` as made by build_system.py; a missing system is
+built there first). Writes one CSV per run (``results_<run>.csv``, the vehicle's in
+``BUILD_DIR/vehicle``: time [s] then ``<instance>.<variable>`` columns, SI units) and prints
+the largest absolute and relative difference of each run from the FMPy master's (the
+vehicle's lines start with ``vehicle:``).
 """
 
 from __future__ import annotations
@@ -107,9 +110,9 @@ def run_container(container: Path, steps: int) -> Samples:
     }
 
 
-def as_matrix(samples: Samples) -> np.ndarray:
-    """Rows = steps 1..N, columns in :func:`system_config.columns` order."""
-    return np.column_stack([samples[c][n] for c, names in OBSERVED.items() for n in names])
+def as_matrix(samples: Samples, observe: Mapping[str, Sequence[str]] = OBSERVED) -> np.ndarray:
+    """Rows = steps 1..N, columns in :func:`system_config.columns` order (of ``observe``)."""
+    return np.column_stack([samples[c][n] for c, names in observe.items() for n in names])
 
 
 def max_difference(a: np.ndarray, b: np.ndarray) -> tuple[float, float]:
@@ -119,39 +122,77 @@ def max_difference(a: np.ndarray, b: np.ndarray) -> tuple[float, float]:
     return float(diff.max()), float((diff / scale).max())
 
 
-def write_csv(path: Path, matrix: np.ndarray) -> Path:
+def write_csv(
+    path: Path, matrix: np.ndarray, observe: dict[str, tuple[str, ...]] | None = None
+) -> Path:
     """CSV with a time column [s] (t = h, 2h, ...) and the observed columns."""
     time = STEP * np.arange(1, matrix.shape[0] + 1)
-    header = ",".join(["time", *columns()])
+    header = ",".join(["time", *columns(observe)])
     np.savetxt(path, np.column_stack([time, matrix]), delimiter=",", header=header, comments="")
     return path
 
 
-def main(argv: Sequence[str] | None = None) -> int:
-    parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
-    parser.add_argument("build_dir", type=Path)
-    parser.add_argument("--steps", type=int, default=round(STOP_TIME / STEP))
-    args = parser.parse_args(argv)
-    out: Path = args.build_dir.resolve()
+def run_vehicle(directory: Path, steps: int) -> dict[str, np.ndarray]:
+    """The vehicle system (:mod:`vehicle_system`) in libcosim from its .ssp and its OSP
+    XML, and by the FMPy master; ``{run: matrix}`` (columns of ``vehicle_system.OBSERVED``)."""
+    from vehicle_system import OBSERVED as VEHICLE
+
+    work = directory / "run"
+    runs = {
+        "libcosim_ssp": run_libcosim(
+            "ssp", directory / "VehicleSystem.ssp", steps, work / "ssp", VEHICLE
+        )[0],
+        "libcosim_osp": run_libcosim(
+            "osp", directory / "OspVehicleStructure.xml", steps, work / "osp", VEHICLE
+        )[0],
+        "fmpy_master": run_fmpy(directory / "VehicleSystem.ssp", steps, work, VEHICLE),
+    }
+    return {name: as_matrix(samples, VEHICLE) for name, samples in runs.items()}
+
+
+def report_vehicle(directory: Path, steps: int) -> None:
+    """Run the vehicle system three ways, write its CSVs and print the differences."""
+    from vehicle_system import OBSERVED as VEHICLE
+
+    runs = run_vehicle(directory, steps)
+    for name, matrix in runs.items():
+        print(f"wrote {write_csv(directory / f'results_{name}.csv', matrix, VEHICLE)}")
+    reference = runs["fmpy_master"]
+    final = dict(zip(columns(VEHICLE), reference[-1], strict=True))
+    heading = np.degrees(final["vehicle.truth.attitude.heading"])
+    heading_error = np.degrees(final["sins.attitude_error.heading"])
+    print(
+        f"vehicle, t = {steps * STEP:g} s: heading {heading:.2f} deg, heading error "
+        f"{heading_error:.4f} deg, "
+        f"position error north {final['sins.position_error.north']:.2f} m, east "
+        f"{final['sins.position_error.east']:.2f} m"
+    )
+    for name in ("libcosim_ssp", "libcosim_osp"):
+        absolute, relative = max_difference(runs[name], reference)
+        print(f"vehicle: max |{name} - fmpy_master| = {absolute:.3e} (relative {relative:.3e})")
+
+
+def report_thermal(out: Path, steps: int) -> None:
+    """Run the thermal system four ways, write its CSVs and print the differences."""
     if not (out / "SinsSystem.ssp").is_file():
         from build_system import build_system
 
         build_system(out)
     work = out / "run"
     runs = {
-        "libcosim_ssp": as_matrix(run_libcosim("ssp", out / "SinsSystem.ssp", args.steps, work)[0]),
+        "libcosim_ssp": as_matrix(run_libcosim("ssp", out / "SinsSystem.ssp", steps, work)[0]),
         "libcosim_osp": as_matrix(
-            run_libcosim("osp", out / "OspSystemStructure.xml", args.steps, work)[0]
+            run_libcosim("osp", out / "OspSystemStructure.xml", steps, work)[0]
         ),
-        "fmpy_master": as_matrix(run_fmpy(out / "SinsSystem.ssp", args.steps, work)),
-        "fmu_container": as_matrix(run_container(out / "SinsContainer.fmu", args.steps)),
+        "fmpy_master": as_matrix(run_fmpy(out / "SinsSystem.ssp", steps, work)),
+        "fmu_container": as_matrix(run_container(out / "SinsContainer.fmu", steps)),
     }
     for name, matrix in runs.items():
         print(f"wrote {write_csv(out / f'results_{name}.csv', matrix)}")
     reference = runs["fmpy_master"]
     final = dict(zip(columns(), reference[-1], strict=True))
     print(
-        f"t = {args.steps * STEP:g} s: sensor {final['thermal.temperature']:.3f} K, thermal gyro "
+        f"t = {steps * STEP:g} s: sensor {final['thermal.temperature']:.3f} K, thermal gyro "
         f"bias x {final['thermal.gyro.bias.x']:.3e} rad/s, attitude error east "
         f"{final['sins.attitude_error.east']:.3e} rad, position error north "
         f"{final['sins.position_error.north']:.2f} m, nav north "
@@ -162,6 +203,26 @@ def main(argv: Sequence[str] | None = None) -> int:
         print(f"max |{name} - fmpy_master| = {absolute:.3e} (relative {relative:.3e})")
     absolute, relative = max_difference(runs["libcosim_ssp"], runs["libcosim_osp"])
     print(f"max |libcosim_ssp - libcosim_osp| = {absolute:.3e} (relative {relative:.3e})")
+
+
+def main(argv: Sequence[str] | None = None) -> int:
+    parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    parser.add_argument("build_dir", type=Path)
+    parser.add_argument("--steps", type=int, default=None, help="steps (default: stop time)")
+    parser.add_argument("--system", choices=("thermal", "vehicle", "both"), default="both")
+    args = parser.parse_args(argv)
+    out: Path = args.build_dir.resolve()
+    if args.system != "vehicle":
+        report_thermal(out, args.steps or round(STOP_TIME / STEP))
+    if args.system != "thermal":
+        from vehicle_system import STOP_TIME as VEHICLE_STOP_TIME
+        from vehicle_system import build_vehicle_system
+
+        vehicle = out / "vehicle"
+        if not (vehicle / "VehicleSystem.ssp").is_file():
+            sins = out / "resources" / "SinsErrors.fmu"
+            build_vehicle_system(vehicle, sins_fmu=sins if sins.is_file() else None)
+        report_vehicle(vehicle, args.steps or round(VEHICLE_STOP_TIME / STEP))
     return 0
 
 

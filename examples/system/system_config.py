@@ -96,6 +96,6 @@ OBSERVED = {
 """Variables each run records, per component (all Real)."""
 
 
-def columns() -> list[str]:
-    """Result column names ``<component>.<variable>``, in OBSERVED order."""
-    return [f"{c}.{v}" for c, names in OBSERVED.items() for v in names]
+def columns(observe: dict[str, tuple[str, ...]] | None = None) -> list[str]:
+    """Result column names ``<component>.<variable>``, in ``observe`` (OBSERVED) order."""
+    return [f"{c}.{v}" for c, names in (observe or OBSERVED).items() for v in names]
