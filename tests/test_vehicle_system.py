@@ -1,0 +1,290 @@
+"""The vehicle system of examples/system: trajectory generator -> SinsErrors (mode 3) ->
+navigation output, run in libcosim from VehicleSystem.ssp and from OspVehicleStructure.xml
+and by the FMPy master.
+
+Timing (libcosim 0.11's Jacobi transfer, examples/system/README.md): the generator has no
+inputs, so over step k (from t_k = k h) SinsErrors holds the generator's output after step
+k - 1, the trajectory sample at t_k, the same hold as ``sinsfmu.simulate.run_fmu(trajectory=)``;
+the nav output after step k adds the error after step k - 1 to the truth after step k - 1
+(both at t_k). Measured: the three runs agree bit for bit, and so does SinsErrors run alone
+through FMPy with the truth inputs set to ``Trajectory.sample_at(t_k)`` before each step.
+"""
+
+from __future__ import annotations
+
+import subprocess
+import sys
+import xml.etree.ElementTree as ET
+import zipfile
+from pathlib import Path
+from typing import Any
+
+import numpy as np
+import pytest
+from fmpy import extract, read_model_description, simulate_fmu
+from fmpy.fmi2 import FMU2Slave
+from fmpy.ssp.ssd import read_ssd, validate_tree
+from fmpy.validation import validate_fmu
+from lxml import etree
+
+from sinsfmu.trajectory import Trajectory
+from sinsfmu.truth import TRUTH_INPUT_NAMES, TRUTH_INPUTS
+from sinsfmu.variables import BY_NAME
+
+SYSTEM_DIR = Path(__file__).resolve().parents[1] / "examples" / "system"
+sys.path.insert(0, str(SYSTEM_DIR))
+
+from run_system import as_matrix, run_fmpy, run_libcosim  # noqa: E402
+from system_config import STEP  # noqa: E402
+from vehicle_scenarios import AIRCRAFT, CAR, LONGITUDE, VehicleSettings, trajectory  # noqa: E402
+from vehicle_system import (  # noqa: E402
+    CONNECTIONS,
+    GENERATOR,
+    NAV,
+    OBSERVED,
+    SINS,
+    SINS_OVERRIDES,
+    VehicleFiles,
+    build_vehicle_system,
+)
+
+STEPS = 240  # 120 s: the car has made both turns (83 s) and is braking
+SF = SINS_OVERRIDES["gyro.scale_factor.z"]
+
+
+@pytest.fixture(scope="module")
+def vehicle(fmu_path: Path, tmp_path_factory: pytest.TempPathFactory) -> VehicleFiles:
+    return build_vehicle_system(tmp_path_factory.mktemp("build") / "vehicle", sins_fmu=fmu_path)
+
+
+@pytest.fixture(scope="module")
+def car(vehicle: VehicleFiles) -> Trajectory:
+    return trajectory(CAR, vehicle.settings, vehicle.earth)
+
+
+@pytest.fixture(scope="module")
+def runs(vehicle: VehicleFiles, tmp_path_factory: pytest.TempPathFactory) -> dict[str, Any]:
+    work = tmp_path_factory.mktemp("runs")
+    ssp, ssp_proc = run_libcosim("ssp", vehicle.ssp, STEPS, work / "ssp", OBSERVED)
+    osp, osp_proc = run_libcosim("osp", vehicle.osp, STEPS, work / "osp", OBSERVED)
+    fmpy = run_fmpy(vehicle.ssp, STEPS, work, OBSERVED)
+    return {"ssp": ssp, "osp": osp, "fmpy": fmpy, "logs": [ssp_proc, osp_proc]}
+
+
+def _times(steps: int = STEPS) -> np.ndarray:
+    """Communication points t_k = k h, k = 0 .. steps - 1 [s] (exact binary fractions)."""
+    return STEP * np.arange(steps)
+
+
+def _held(trajectory_: Trajectory, times: np.ndarray) -> np.ndarray:
+    """Truth vectors (len(times), 14) held at ``times``."""
+    return np.array([trajectory_.sample_at(float(t)) for t in times])
+
+
+def _run_sins_alone(fmu: Path, start: dict[str, Any], truth: np.ndarray) -> dict[str, np.ndarray]:
+    """SinsErrors alone in FMPy: before step k the truth inputs ``truth[k]``; the observed
+    outputs after steps 1..N."""
+    description = read_model_description(str(fmu))
+    refs = {v.name: v.valueReference for v in description.modelVariables}
+    slave = FMU2Slave(
+        guid=description.guid,
+        unzipDirectory=extract(str(fmu)),
+        modelIdentifier=description.coSimulation.modelIdentifier,
+        instanceName="alone",
+    )
+    slave.instantiate()
+    setter = {"Real": slave.setReal, "Integer": slave.setInteger, "Boolean": slave.setBoolean}
+    for name, value in start.items():
+        setter[BY_NAME[name].type]([refs[name]], [value])
+    truth_refs = [refs[n] for n in TRUTH_INPUT_NAMES]
+    slave.setReal(truth_refs, list(truth[0]))
+    slave.setupExperiment(startTime=0.0)
+    slave.enterInitializationMode()
+    slave.exitInitializationMode()
+    names = list(OBSERVED[SINS])
+    rows = []
+    for k, values in enumerate(truth):
+        slave.setReal(truth_refs, list(values))
+        slave.doStep(currentCommunicationPoint=k * STEP, communicationStepSize=STEP)
+        rows.append(slave.getReal([refs[n] for n in names]))
+    slave.terminate()
+    slave.freeInstance()
+    table = np.array(rows)
+    return {n: table[:, j] for j, n in enumerate(names)}
+
+
+# -- files ------------------------------------------------------------------------------
+def test_description_files_are_valid(vehicle: VehicleFiles) -> None:
+    ssd = read_ssd(str(vehicle.ssp))  # validates against the SSP 1.0 schema
+    validate_tree(etree.parse(str(vehicle.ssd)).getroot(), "SystemStructureDescription.xsd")
+    assert [e.name for e in ssd.system.elements] == [GENERATOR, SINS, NAV]
+    assert len(ssd.system.connections) == len(CONNECTIONS) == 14 + 9 + 9
+    to_sins = {
+        (c.startConnector, c.endConnector) for c in ssd.system.connections if c.endElement == SINS
+    }
+    assert to_sins == {(n, n) for n in TRUTH_INPUT_NAMES}
+    with zipfile.ZipFile(vehicle.ssp) as archive:
+        names = set(archive.namelist())
+    fmus = {"TrajectoryGenerator", "SinsErrors", "VehicleNav"}
+    assert names == {"SystemStructure.ssd", f"resources/{vehicle.ssv.name}"} | {
+        f"resources/{f}.fmu" for f in fmus
+    }
+    for name in (GENERATOR, NAV):
+        fmu = vehicle.fmus[name]
+        assert validate_fmu(str(fmu)) == [], fmu
+        description = read_model_description(str(fmu))
+        reals = [v for v in description.modelVariables if v.type == "Real"]
+        assert all(v.unit for v in reals), f"{fmu}: a Real without unit"
+        outputs = [v for v in description.modelVariables if v.causality == "output"]
+        assert len(description.initialUnknowns) == len(outputs)
+    generator = read_model_description(str(vehicle.fmus[GENERATOR])).modelVariables
+    units = {v.name: v.unit for v in generator if v.causality == "output"}
+    assert units == {**{t.name: t.unit for t in TRUTH_INPUTS}, LONGITUDE: "rad"}
+    osp = ET.parse(vehicle.osp).getroot()
+    ns = {"osp": "http://opensimulationplatform.com/MSMI/OSPSystemStructure"}
+    assert len(osp.findall("osp:Connections/osp:VariableConnection", ns)) == len(CONNECTIONS)
+    sins = osp.find("osp:Simulators/osp:Simulator[@name='sins']", ns)
+    assert sins is not None
+    initial = {
+        v.get("variable"): v[0].get("value") for v in sins.findall(".//osp:InitialValue", ns)
+    }
+    assert initial["mode"] == "3" and float(initial["gyro.scale_factor.z"]) == SF
+
+
+# -- the runs ----------------------------------------------------------------------------
+def test_libcosim_ssp_osp_and_fmpy_master_agree_to_the_bit(runs: dict[str, Any]) -> None:
+    reference = as_matrix(runs["fmpy"], OBSERVED)
+    assert reference.shape == (STEPS, sum(len(v) for v in OBSERVED.values()))
+    assert np.all(np.isfinite(reference))
+    for kind in ("ssp", "osp"):
+        np.testing.assert_array_equal(as_matrix(runs[kind], OBSERVED), reference, kind)
+    for proc in runs["logs"]:
+        assert "parameter set" not in (proc.stdout + proc.stderr), proc.stderr[-2000:]
+
+
+def test_generator_outputs_the_trajectory_sample_held_at_the_current_time(
+    runs: dict[str, Any], car: Trajectory
+) -> None:
+    """After step k the generator's time is t_{k+1}; it outputs that sample, exactly."""
+    generator = runs["ssp"][GENERATOR]
+    expected = _held(car, _times(STEPS + 1)[1:])
+    actual = np.column_stack([generator[n] for n in TRUTH_INPUT_NAMES])
+    np.testing.assert_array_equal(actual, expected)
+    index = [car.index_at(float(t)) for t in _times(STEPS + 1)[1:]]
+    np.testing.assert_array_equal(generator[LONGITUDE], car.longitude[index])
+    assert np.ptp(car.attitude[index, 2]) > 3.0  # it turns
+
+
+def test_nav_output_is_truth_plus_the_transferred_error(
+    runs: dict[str, Any], vehicle: VehicleFiles, car: Trajectory
+) -> None:
+    """After step k the nav FMU holds the truth and the error transferred after step k - 1
+    (the generator's sample at t_0 and zero errors after step 0)."""
+    nav, sins, gen = runs["ssp"][NAV], runs["ssp"][SINS], runs["ssp"][GENERATOR]
+
+    def before(values: np.ndarray, first: float) -> np.ndarray:
+        return np.concatenate([[first], values[:-1]])
+
+    start = dict(
+        zip([*TRUTH_INPUT_NAMES, LONGITUDE], [*car.truth(0), car.longitude[0]], strict=True)
+    )
+    truth = {n: before(gen[n], start[n]) for n in start}
+    error = {n: before(sins[n], 0.0) for n in sins}
+    radii = np.array([vehicle.earth.radii(float(x)) for x in truth["truth.latitude"]])
+    height = truth["truth.height"]
+    np.testing.assert_array_equal(
+        nav["nav.latitude"],
+        truth["truth.latitude"] + error["position_error.north"] / (radii[:, 0] + height),
+    )
+    np.testing.assert_array_equal(
+        nav["nav.longitude"],
+        truth[LONGITUDE]
+        + error["position_error.east"] / ((radii[:, 1] + height) * np.cos(truth["truth.latitude"])),
+    )
+    np.testing.assert_array_equal(nav["nav.height"], height - error["position_error.down"])
+    for axis in ("north", "east", "down"):
+        np.testing.assert_array_equal(
+            nav[f"nav.velocity.{axis}"],
+            truth[f"truth.velocity.{axis}"] + error[f"velocity_error.{axis}"],
+        )
+    for angle in ("roll", "pitch", "heading"):
+        np.testing.assert_array_equal(
+            nav[f"nav.attitude.{angle}"],
+            truth[f"truth.attitude.{angle}"] + error[f"attitude_error.{angle}"],
+        )
+    # the errors show: metres of position error are micro-radians of latitude
+    assert np.max(np.abs(nav["nav.latitude"] - truth["truth.latitude"])) > 1e-7
+
+
+def test_sinserrors_in_the_system_equals_sinserrors_alone_fed_the_trajectory(
+    runs: dict[str, Any], vehicle: VehicleFiles, car: Trajectory
+) -> None:
+    """Over step k SinsErrors integrates with the sample at t_k (held_samples' timing)."""
+    alone = _run_sins_alone(vehicle.fmus[SINS], vehicle.sins_values, _held(car, _times()))
+    system = runs["ssp"][SINS]
+    for name, values in alone.items():
+        np.testing.assert_array_equal(system[name], values, name)
+    # the truth used over step k is the one at t_k: the gyro z total error is SF x rate + bias
+    rate = _held(car, _times())[:, TRUTH_INPUT_NAMES.index("truth.angular_rate.z")]
+    bias = system["gyro.total_error.z"][0] - SF * rate[0]
+    np.testing.assert_allclose(system["gyro.total_error.z"], bias + SF * rate, rtol=0, atol=1e-15)
+
+
+def test_turning_car_heading_error_shows_the_gyro_z_scale_factor(
+    runs: dict[str, Any], vehicle: VehicleFiles, car: Trajectory
+) -> None:
+    """The same run with the scale factor at 0 (same seed, same noise path): the heading
+    error differs by SF x the angle turned (right 90 deg, then left 180 deg)."""
+    truth = _held(car, _times())
+    no_sf = _run_sins_alone(
+        vehicle.fmus[SINS], {**vehicle.sins_values, "gyro.scale_factor.z": 0.0}, truth
+    )
+    difference = runs["ssp"][SINS]["attitude_error.heading"] - no_sf["attitude_error.heading"]
+    # the angle the z gyro sees turned by the end of step k: its held readings x h (the
+    # heading change plus the Earth rate's body-z part, -W sin L, -3 mrad in 50 s)
+    turned = np.cumsum(truth[:, TRUTH_INPUT_NAMES.index("truth.angular_rate.z")]) * STEP
+    assert np.max(turned) == pytest.approx(np.pi / 2, rel=5e-3)
+    assert turned[-1] == pytest.approx(-np.pi / 2, rel=5e-3)
+    np.testing.assert_allclose(difference, SF * turned, rtol=0, atol=0.01 * SF * np.pi / 2)
+    assert difference[-1] == pytest.approx(-SF * np.pi / 2, rel=0.01)
+
+
+# -- the generator FMU on its own ----------------------------------------------------------
+def test_generator_scenarios_and_a_bad_scenario(
+    vehicle: VehicleFiles, capfd: pytest.CaptureFixture[str]
+) -> None:
+    fmu = str(vehicle.fmus[GENERATOR])
+    aircraft = trajectory(AIRCRAFT, VehicleSettings(), vehicle.earth)
+    names = ["truth.height", "truth.attitude.roll", "truth.velocity.north"]
+    result = simulate_fmu(
+        fmu, stop_time=60.0, output_interval=STEP, start_values={"scenario": AIRCRAFT}, output=names
+    )
+    index = [aircraft.index_at(float(t)) for t in result["time"]]
+    np.testing.assert_array_equal(result["truth.height"], aircraft.height[index])
+    assert np.max(result["truth.height"]) > 100.0  # it climbs
+    assert np.max(np.abs(result["truth.attitude.roll"])) > 0.1  # and banks
+    bad = simulate_fmu(fmu, stop_time=2.0, output_interval=STEP, start_values={"scenario": 3})
+    assert np.all(bad["time"] == 0.0)  # stopped at the first step
+    assert "scenario = 3: no such scenario" in capfd.readouterr().err
+
+
+def test_run_script_reports_the_vehicle_system(vehicle: VehicleFiles) -> None:
+    run = subprocess.run(
+        [
+            sys.executable,
+            str(SYSTEM_DIR / "run_system.py"),
+            str(vehicle.directory.parent),
+            "--system",
+            "vehicle",
+            "--steps",
+            "10",
+        ],
+        capture_output=True,
+        text=True,
+        timeout=120,
+        check=False,
+    )
+    assert run.returncode == 0, run.stdout + run.stderr
+    reports = [line for line in run.stdout.splitlines() if line.startswith("vehicle: max |")]
+    assert len(reports) == 2, run.stdout
+    assert all(line.endswith("= 0.000e+00 (relative 0.000e+00)") for line in reports), reports
