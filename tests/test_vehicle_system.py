@@ -148,7 +148,7 @@ def test_description_files_are_valid(vehicle: VehicleFiles) -> None:
     initial = {
         v.get("variable"): v[0].get("value") for v in sins.findall(".//osp:InitialValue", ns)
     }
-    assert initial["mode"] == "3" and float(initial["gyro.scale_factor.z"]) == SF
+    assert initial["mode"] == "3" and float(initial["gyro.scale_factor.z"] or "nan") == SF
 
 
 # -- the runs ----------------------------------------------------------------------------
@@ -245,7 +245,7 @@ def test_turning_car_heading_error_shows_the_gyro_z_scale_factor(
     turned = np.cumsum(truth[:, TRUTH_INPUT_NAMES.index("truth.angular_rate.z")]) * STEP
     assert np.max(turned) == pytest.approx(np.pi / 2, rel=5e-3)
     assert turned[-1] == pytest.approx(-np.pi / 2, rel=5e-3)
-    np.testing.assert_allclose(difference, SF * turned, rtol=0, atol=0.01 * SF * np.pi / 2)
+    np.testing.assert_allclose(difference, SF * turned, rtol=0, atol=1e-3 * SF * np.pi / 2)
     assert difference[-1] == pytest.approx(-SF * np.pi / 2, rel=0.01)
 
 

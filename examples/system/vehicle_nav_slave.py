@@ -29,6 +29,8 @@ import importlib.util
 import json
 import math
 import sys
+from collections.abc import Callable
+from functools import partial
 from pathlib import Path
 from types import ModuleType
 from typing import Any
@@ -54,6 +56,10 @@ def load_earth(resources: Path) -> ModuleType:
     sys.modules[_EARTH_MODULE] = module  # dataclasses look their module up there
     spec.loader.exec_module(module)
     return module
+
+
+def _sum(values: dict[str, float], a: str, b: str) -> float:
+    return values[a] + values[b]
 
 
 class VehicleNav(Fmi2Slave):
@@ -135,20 +141,20 @@ class VehicleNav(Fmi2Slave):
         r_m, r_n = earth.radii(self._inputs[latitude])
         return r_m + self._inputs[height], r_n + self._inputs[height]
 
-    def _formulas(self) -> dict[str, Any]:
+    def _formulas(self) -> dict[str, Callable[[], float]]:
         """``{truth input: getter of the matching nav output}`` (module docstring)."""
         x = self._inputs
         role = self._role
         (lat,), (lon,), (hgt,) = role["latitude"], role["longitude"], role["height"]
         north, east, down = role["position_error"]
-        formulas = {
+        formulas: dict[str, Callable[[], float]] = {
             lat: lambda: x[lat] + x[north] / self._radii()[0],
             lon: lambda: x[lon] + x[east] / (self._radii()[1] * math.cos(x[lat])),
             hgt: lambda: x[hgt] - x[down],
         }
         for quantity in ("velocity", "attitude"):
             for truth, error in zip(role[quantity], role[f"{quantity}_error"], strict=True):
-                formulas[truth] = lambda t=truth, e=error: x[t] + x[e]
+                formulas[truth] = partial(_sum, x, truth, error)
         return formulas
 
     def to_xml(self, model_options: dict[str, str] | None = None) -> Any:
