@@ -58,6 +58,7 @@ CONNECTIONS = (
     ),
 )
 UNITS = {
+    "rad": {"rad": 1},
     "rad/s": {"rad": 1, "s": -1},
     "m/s2": {"m": 1, "s": -2},
     "m": {"m": 1},
@@ -95,6 +96,6 @@ OBSERVED = {
 """Variables each run records, per component (all Real)."""
 
 
-def columns() -> list[str]:
-    """Result column names ``<component>.<variable>``, in OBSERVED order."""
-    return [f"{c}.{v}" for c, names in OBSERVED.items() for v in names]
+def columns(observe: dict[str, tuple[str, ...]] | None = None) -> list[str]:
+    """Result column names ``<component>.<variable>``, in ``observe`` (OBSERVED) order."""
+    return [f"{c}.{v}" for c, names in (observe or OBSERVED).items() for v in names]
