@@ -23,10 +23,12 @@ def test_interface_table_is_generated_from_the_committed_contract() -> None:
 
 def test_interface_table_lists_every_variable_with_its_unit() -> None:
     table = interface_markdown(CONTRACT.read_text(encoding="utf-8"))
-    assert "**Parameters** (33)" in table and "**Inputs** (12)" in table
+    assert "**Parameters** (75)" in table and "**Inputs** (26)" in table
     assert "**Outputs** (29)" in table
     (row,) = [line for line in table.splitlines() if line.startswith("| `gyro.arw` |")]
     assert "| Real | rad/s0.5 (deg/h0.5) |" in row
+    (row,) = [line for line in table.splitlines() if line.startswith("| `truth.latitude` |")]
+    assert "| Real | rad (deg) |" in row
 
 
 def test_ci_runs_the_quickstart_commands() -> None:
