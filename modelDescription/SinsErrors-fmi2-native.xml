@@ -1,5 +1,5 @@
 <?xml version="1.0" encoding="UTF-8"?>
-<fmiModelDescription fmiVersion="2.0" modelName="SinsErrors" guid="{95e19bfb-53eb-5c61-a446-6fb5b7aa3025}" description="Strapdown INS error dynamics (Schuler loop after Matveev, Tula State University; Earth rate; vertical channel): attitude, velocity and position errors from gyro and accelerometer noise and biases, with their predicted 1-sigma envelopes" author="SinsErrors developers" version="0.1.0" license="MIT" generationTool="sinsfmu 0.1.0 (native C99)" generationDateAndTime="2026-12-17T17:57:39Z" variableNamingConvention="structured" numberOfEventIndicators="0">
+<fmiModelDescription fmiVersion="2.0" modelName="SinsErrors" guid="{050a1a49-d7fb-589e-8a6f-b77c2af4d17f}" description="Strapdown INS error dynamics (Schuler loop after Matveev, Tula State University; Earth rate; vertical channel): attitude, velocity and position errors from gyro and accelerometer noise and biases, with their predicted 1-sigma envelopes" author="SinsErrors developers" version="0.1.0" license="MIT" generationTool="sinsfmu 0.1.0 (native C99)" generationDateAndTime="2026-12-17T19:02:49Z" variableNamingConvention="structured" numberOfEventIndicators="0">
   <CoSimulation modelIdentifier="SinsErrors" needsExecutionTool="false" canHandleVariableCommunicationStepSize="true" canInterpolateInputs="false" canBeInstantiatedOnlyOncePerProcess="false" canGetAndSetFMUstate="true" canSerializeFMUstate="true" canNotUseMemoryManagementFunctions="true">
     <SourceFiles>
       <File name="sins_memory.c"/>
@@ -22,6 +22,7 @@
     <Unit name="rad">
       <BaseUnit rad="1"/>
       <DisplayUnit name="deg" factor="57.29577951308232"/>
+      <DisplayUnit name="mrad" factor="1000.0"/>
     </Unit>
     <Unit name="rad/s">
       <BaseUnit rad="1" s="-1"/>
@@ -60,6 +61,13 @@
       <DisplayUnit name="min" factor="0.016666666666666666"/>
       <DisplayUnit name="h" factor="0.0002777777777777778"/>
     </Unit>
+    <Unit name="1">
+      <DisplayUnit name="ppm" factor="1000000.0"/>
+    </Unit>
+    <Unit name="rad/s/(m/s2)">
+      <BaseUnit rad="1" s="1" m="-1"/>
+      <DisplayUnit name="(deg/h)/g" factor="2022766.7621830874"/>
+    </Unit>
   </UnitDefinitions>
   <LogCategories>
     <Category name="logStatusWarning" description="Messages with status fmi2Warning"/>
@@ -70,8 +78,8 @@
   </LogCategories>
   <DefaultExperiment startTime="0" stopTime="180" stepSize="0.01"/>
   <ModelVariables>
-    <ScalarVariable name="mode" valueReference="0" description="Model: 1 = schuler (the paper's decoupled channels), 2 = earth_rate (Earth-rate and Coriolis coupling at latitude)" causality="parameter" variability="fixed">
-      <Integer min="1" max="2" start="1"/>
+    <ScalarVariable name="mode" valueReference="0" description="Model: 1 = schuler (the paper's decoupled channels), 2 = earth_rate (Earth-rate and Coriolis coupling at latitude), 3 = moving (the truth.* inputs drive the model)" causality="parameter" variability="fixed">
+      <Integer min="1" max="3" start="1"/>
     </ScalarVariable>
     <ScalarVariable name="gyro.arw" valueReference="1" description="Gyro angle random walk, white rate noise density [rad/s0.5]" causality="parameter" variability="fixed">
       <Real unit="rad/s0.5" displayUnit="deg/h0.5" min="0.0" max="0.1" start="0.0008727"/>
@@ -97,264 +105,432 @@
     <ScalarVariable name="gyro.bias.z" valueReference="8" description="Gyro known constant bias, axis z (down) [rad/s]" causality="parameter" variability="fixed">
       <Real unit="rad/s" displayUnit="deg/h" min="-1.0" max="1.0" start="0.0"/>
     </ScalarVariable>
-    <ScalarVariable name="accel.vrw" valueReference="9" description="Accelerometer velocity random walk, white noise density [m/s1.5]" causality="parameter" variability="fixed">
+    <ScalarVariable name="gyro.scale_factor.x" valueReference="9" description="Gyro known scale-factor error, axis x (north) [1]" causality="parameter" variability="fixed">
+      <Real unit="1" displayUnit="ppm" min="-0.1" max="0.1" start="0.0"/>
+    </ScalarVariable>
+    <ScalarVariable name="gyro.scale_factor.y" valueReference="10" description="Gyro known scale-factor error, axis y (east) [1]" causality="parameter" variability="fixed">
+      <Real unit="1" displayUnit="ppm" min="-0.1" max="0.1" start="0.0"/>
+    </ScalarVariable>
+    <ScalarVariable name="gyro.scale_factor.z" valueReference="11" description="Gyro known scale-factor error, axis z (down) [1]" causality="parameter" variability="fixed">
+      <Real unit="1" displayUnit="ppm" min="-0.1" max="0.1" start="0.0"/>
+    </ScalarVariable>
+    <ScalarVariable name="gyro.scale_factor_sigma" valueReference="12" description="Gyro scale-factor error 1-sigma, random constant per run and axis [1]" causality="parameter" variability="fixed">
+      <Real unit="1" displayUnit="ppm" min="0.0" max="0.1" start="0.0"/>
+    </ScalarVariable>
+    <ScalarVariable name="gyro.misalignment.xy" valueReference="13" description="Gyro known misalignment xy: axis x's sensitivity to input along y [rad]" causality="parameter" variability="fixed">
+      <Real unit="rad" displayUnit="mrad" min="-0.1" max="0.1" start="0.0"/>
+    </ScalarVariable>
+    <ScalarVariable name="gyro.misalignment.xz" valueReference="14" description="Gyro known misalignment xz: axis x's sensitivity to input along z [rad]" causality="parameter" variability="fixed">
+      <Real unit="rad" displayUnit="mrad" min="-0.1" max="0.1" start="0.0"/>
+    </ScalarVariable>
+    <ScalarVariable name="gyro.misalignment.yx" valueReference="15" description="Gyro known misalignment yx: axis y's sensitivity to input along x [rad]" causality="parameter" variability="fixed">
+      <Real unit="rad" displayUnit="mrad" min="-0.1" max="0.1" start="0.0"/>
+    </ScalarVariable>
+    <ScalarVariable name="gyro.misalignment.yz" valueReference="16" description="Gyro known misalignment yz: axis y's sensitivity to input along z [rad]" causality="parameter" variability="fixed">
+      <Real unit="rad" displayUnit="mrad" min="-0.1" max="0.1" start="0.0"/>
+    </ScalarVariable>
+    <ScalarVariable name="gyro.misalignment.zx" valueReference="17" description="Gyro known misalignment zx: axis z's sensitivity to input along x [rad]" causality="parameter" variability="fixed">
+      <Real unit="rad" displayUnit="mrad" min="-0.1" max="0.1" start="0.0"/>
+    </ScalarVariable>
+    <ScalarVariable name="gyro.misalignment.zy" valueReference="18" description="Gyro known misalignment zy: axis z's sensitivity to input along y [rad]" causality="parameter" variability="fixed">
+      <Real unit="rad" displayUnit="mrad" min="-0.1" max="0.1" start="0.0"/>
+    </ScalarVariable>
+    <ScalarVariable name="gyro.misalignment_sigma" valueReference="19" description="Gyro misalignment 1-sigma, random constant per run and element [rad]" causality="parameter" variability="fixed">
+      <Real unit="rad" displayUnit="mrad" min="0.0" max="0.1" start="0.0"/>
+    </ScalarVariable>
+    <ScalarVariable name="gyro.g_sensitivity.xx" valueReference="20" description="Gyro known g-sensitivity xx: axis x's rate error per specific force along x [rad/s/(m/s2)]" causality="parameter" variability="fixed">
+      <Real unit="rad/s/(m/s2)" displayUnit="(deg/h)/g" min="-0.01" max="0.01" start="0.0"/>
+    </ScalarVariable>
+    <ScalarVariable name="gyro.g_sensitivity.xy" valueReference="21" description="Gyro known g-sensitivity xy: axis x's rate error per specific force along y [rad/s/(m/s2)]" causality="parameter" variability="fixed">
+      <Real unit="rad/s/(m/s2)" displayUnit="(deg/h)/g" min="-0.01" max="0.01" start="0.0"/>
+    </ScalarVariable>
+    <ScalarVariable name="gyro.g_sensitivity.xz" valueReference="22" description="Gyro known g-sensitivity xz: axis x's rate error per specific force along z [rad/s/(m/s2)]" causality="parameter" variability="fixed">
+      <Real unit="rad/s/(m/s2)" displayUnit="(deg/h)/g" min="-0.01" max="0.01" start="0.0"/>
+    </ScalarVariable>
+    <ScalarVariable name="gyro.g_sensitivity.yx" valueReference="23" description="Gyro known g-sensitivity yx: axis y's rate error per specific force along x [rad/s/(m/s2)]" causality="parameter" variability="fixed">
+      <Real unit="rad/s/(m/s2)" displayUnit="(deg/h)/g" min="-0.01" max="0.01" start="0.0"/>
+    </ScalarVariable>
+    <ScalarVariable name="gyro.g_sensitivity.yy" valueReference="24" description="Gyro known g-sensitivity yy: axis y's rate error per specific force along y [rad/s/(m/s2)]" causality="parameter" variability="fixed">
+      <Real unit="rad/s/(m/s2)" displayUnit="(deg/h)/g" min="-0.01" max="0.01" start="0.0"/>
+    </ScalarVariable>
+    <ScalarVariable name="gyro.g_sensitivity.yz" valueReference="25" description="Gyro known g-sensitivity yz: axis y's rate error per specific force along z [rad/s/(m/s2)]" causality="parameter" variability="fixed">
+      <Real unit="rad/s/(m/s2)" displayUnit="(deg/h)/g" min="-0.01" max="0.01" start="0.0"/>
+    </ScalarVariable>
+    <ScalarVariable name="gyro.g_sensitivity.zx" valueReference="26" description="Gyro known g-sensitivity zx: axis z's rate error per specific force along x [rad/s/(m/s2)]" causality="parameter" variability="fixed">
+      <Real unit="rad/s/(m/s2)" displayUnit="(deg/h)/g" min="-0.01" max="0.01" start="0.0"/>
+    </ScalarVariable>
+    <ScalarVariable name="gyro.g_sensitivity.zy" valueReference="27" description="Gyro known g-sensitivity zy: axis z's rate error per specific force along y [rad/s/(m/s2)]" causality="parameter" variability="fixed">
+      <Real unit="rad/s/(m/s2)" displayUnit="(deg/h)/g" min="-0.01" max="0.01" start="0.0"/>
+    </ScalarVariable>
+    <ScalarVariable name="gyro.g_sensitivity.zz" valueReference="28" description="Gyro known g-sensitivity zz: axis z's rate error per specific force along z [rad/s/(m/s2)]" causality="parameter" variability="fixed">
+      <Real unit="rad/s/(m/s2)" displayUnit="(deg/h)/g" min="-0.01" max="0.01" start="0.0"/>
+    </ScalarVariable>
+    <ScalarVariable name="gyro.g_sensitivity_sigma" valueReference="29" description="Gyro g-sensitivity 1-sigma, random constant per run and element [rad/s/(m/s2)]" causality="parameter" variability="fixed">
+      <Real unit="rad/s/(m/s2)" displayUnit="(deg/h)/g" min="0.0" max="0.01" start="0.0"/>
+    </ScalarVariable>
+    <ScalarVariable name="accel.vrw" valueReference="30" description="Accelerometer velocity random walk, white noise density [m/s1.5]" causality="parameter" variability="fixed">
       <Real unit="m/s1.5" displayUnit="m/s/h0.5" min="0.0" max="1.0" start="0.0011"/>
     </ScalarVariable>
-    <ScalarVariable name="accel.turn_on_bias_sigma" valueReference="10" description="Accelerometer turn-on bias 1-sigma, random constant per run [m/s2]" causality="parameter" variability="fixed">
+    <ScalarVariable name="accel.turn_on_bias_sigma" valueReference="31" description="Accelerometer turn-on bias 1-sigma, random constant per run [m/s2]" causality="parameter" variability="fixed">
       <Real unit="m/s2" displayUnit="ug" min="0.0" max="10.0" start="0.0"/>
     </ScalarVariable>
-    <ScalarVariable name="accel.markov_bias_sigma" valueReference="11" description="Accelerometer Gauss-Markov bias steady-state 1-sigma [m/s2]" causality="parameter" variability="fixed">
+    <ScalarVariable name="accel.markov_bias_sigma" valueReference="32" description="Accelerometer Gauss-Markov bias steady-state 1-sigma [m/s2]" causality="parameter" variability="fixed">
       <Real unit="m/s2" displayUnit="ug" min="0.0" max="10.0" start="0.0"/>
     </ScalarVariable>
-    <ScalarVariable name="accel.markov_bias_time" valueReference="12" description="Accelerometer Gauss-Markov bias correlation time, &gt; 0 [s]" causality="parameter" variability="fixed">
+    <ScalarVariable name="accel.markov_bias_time" valueReference="33" description="Accelerometer Gauss-Markov bias correlation time, &gt; 0 [s]" causality="parameter" variability="fixed">
       <Real unit="s" min="1.0" max="1000000000.0" start="100.0"/>
     </ScalarVariable>
-    <ScalarVariable name="accel.random_walk" valueReference="13" description="Accelerometer bias random walk density [m/s2.5]" causality="parameter" variability="fixed">
+    <ScalarVariable name="accel.random_walk" valueReference="34" description="Accelerometer bias random walk density [m/s2.5]" causality="parameter" variability="fixed">
       <Real unit="m/s2.5" displayUnit="ug/h0.5" min="0.0" max="0.1" start="0.0"/>
     </ScalarVariable>
-    <ScalarVariable name="accel.bias.x" valueReference="14" description="Accelerometer known constant bias, axis x (north) [m/s2]" causality="parameter" variability="fixed">
+    <ScalarVariable name="accel.bias.x" valueReference="35" description="Accelerometer known constant bias, axis x (north) [m/s2]" causality="parameter" variability="fixed">
       <Real unit="m/s2" displayUnit="ug" min="-10.0" max="10.0" start="0.0"/>
     </ScalarVariable>
-    <ScalarVariable name="accel.bias.y" valueReference="15" description="Accelerometer known constant bias, axis y (east) [m/s2]" causality="parameter" variability="fixed">
+    <ScalarVariable name="accel.bias.y" valueReference="36" description="Accelerometer known constant bias, axis y (east) [m/s2]" causality="parameter" variability="fixed">
       <Real unit="m/s2" displayUnit="ug" min="-10.0" max="10.0" start="0.0"/>
     </ScalarVariable>
-    <ScalarVariable name="accel.bias.z" valueReference="16" description="Accelerometer known constant bias, axis z (down) [m/s2]" causality="parameter" variability="fixed">
+    <ScalarVariable name="accel.bias.z" valueReference="37" description="Accelerometer known constant bias, axis z (down) [m/s2]" causality="parameter" variability="fixed">
       <Real unit="m/s2" displayUnit="ug" min="-10.0" max="10.0" start="0.0"/>
     </ScalarVariable>
-    <ScalarVariable name="init.attitude_error.north" valueReference="17" description="Initial attitude error phi, north [rad]" causality="parameter" variability="fixed">
+    <ScalarVariable name="accel.scale_factor.x" valueReference="38" description="Accelerometer known scale-factor error, axis x (north) [1]" causality="parameter" variability="fixed">
+      <Real unit="1" displayUnit="ppm" min="-0.1" max="0.1" start="0.0"/>
+    </ScalarVariable>
+    <ScalarVariable name="accel.scale_factor.y" valueReference="39" description="Accelerometer known scale-factor error, axis y (east) [1]" causality="parameter" variability="fixed">
+      <Real unit="1" displayUnit="ppm" min="-0.1" max="0.1" start="0.0"/>
+    </ScalarVariable>
+    <ScalarVariable name="accel.scale_factor.z" valueReference="40" description="Accelerometer known scale-factor error, axis z (down) [1]" causality="parameter" variability="fixed">
+      <Real unit="1" displayUnit="ppm" min="-0.1" max="0.1" start="0.0"/>
+    </ScalarVariable>
+    <ScalarVariable name="accel.scale_factor_sigma" valueReference="41" description="Accelerometer scale-factor error 1-sigma, random constant per run and axis [1]" causality="parameter" variability="fixed">
+      <Real unit="1" displayUnit="ppm" min="0.0" max="0.1" start="0.0"/>
+    </ScalarVariable>
+    <ScalarVariable name="accel.misalignment.xy" valueReference="42" description="Accelerometer known misalignment xy: axis x's sensitivity to input along y [rad]" causality="parameter" variability="fixed">
+      <Real unit="rad" displayUnit="mrad" min="-0.1" max="0.1" start="0.0"/>
+    </ScalarVariable>
+    <ScalarVariable name="accel.misalignment.xz" valueReference="43" description="Accelerometer known misalignment xz: axis x's sensitivity to input along z [rad]" causality="parameter" variability="fixed">
+      <Real unit="rad" displayUnit="mrad" min="-0.1" max="0.1" start="0.0"/>
+    </ScalarVariable>
+    <ScalarVariable name="accel.misalignment.yx" valueReference="44" description="Accelerometer known misalignment yx: axis y's sensitivity to input along x [rad]" causality="parameter" variability="fixed">
+      <Real unit="rad" displayUnit="mrad" min="-0.1" max="0.1" start="0.0"/>
+    </ScalarVariable>
+    <ScalarVariable name="accel.misalignment.yz" valueReference="45" description="Accelerometer known misalignment yz: axis y's sensitivity to input along z [rad]" causality="parameter" variability="fixed">
+      <Real unit="rad" displayUnit="mrad" min="-0.1" max="0.1" start="0.0"/>
+    </ScalarVariable>
+    <ScalarVariable name="accel.misalignment.zx" valueReference="46" description="Accelerometer known misalignment zx: axis z's sensitivity to input along x [rad]" causality="parameter" variability="fixed">
+      <Real unit="rad" displayUnit="mrad" min="-0.1" max="0.1" start="0.0"/>
+    </ScalarVariable>
+    <ScalarVariable name="accel.misalignment.zy" valueReference="47" description="Accelerometer known misalignment zy: axis z's sensitivity to input along y [rad]" causality="parameter" variability="fixed">
+      <Real unit="rad" displayUnit="mrad" min="-0.1" max="0.1" start="0.0"/>
+    </ScalarVariable>
+    <ScalarVariable name="accel.misalignment_sigma" valueReference="48" description="Accelerometer misalignment 1-sigma, random constant per run and element [rad]" causality="parameter" variability="fixed">
+      <Real unit="rad" displayUnit="mrad" min="0.0" max="0.1" start="0.0"/>
+    </ScalarVariable>
+    <ScalarVariable name="init.attitude_error.north" valueReference="49" description="Initial attitude error phi, north [rad]" causality="parameter" variability="fixed">
       <Real unit="rad" displayUnit="deg" min="-1.0" max="1.0" start="0.0"/>
     </ScalarVariable>
-    <ScalarVariable name="init.attitude_error.east" valueReference="18" description="Initial attitude error phi, east [rad]" causality="parameter" variability="fixed">
+    <ScalarVariable name="init.attitude_error.east" valueReference="50" description="Initial attitude error phi, east [rad]" causality="parameter" variability="fixed">
       <Real unit="rad" displayUnit="deg" min="-1.0" max="1.0" start="0.0"/>
     </ScalarVariable>
-    <ScalarVariable name="init.attitude_error.down" valueReference="19" description="Initial attitude error phi, down [rad]" causality="parameter" variability="fixed">
+    <ScalarVariable name="init.attitude_error.down" valueReference="51" description="Initial attitude error phi, down [rad]" causality="parameter" variability="fixed">
       <Real unit="rad" displayUnit="deg" min="-1.0" max="1.0" start="0.0"/>
     </ScalarVariable>
-    <ScalarVariable name="init.velocity_error.north" valueReference="20" description="Initial velocity error, north [m/s]" causality="parameter" variability="fixed">
+    <ScalarVariable name="init.velocity_error.north" valueReference="52" description="Initial velocity error, north [m/s]" causality="parameter" variability="fixed">
       <Real unit="m/s" min="-10000.0" max="10000.0" start="0.0"/>
     </ScalarVariable>
-    <ScalarVariable name="init.velocity_error.east" valueReference="21" description="Initial velocity error, east [m/s]" causality="parameter" variability="fixed">
+    <ScalarVariable name="init.velocity_error.east" valueReference="53" description="Initial velocity error, east [m/s]" causality="parameter" variability="fixed">
       <Real unit="m/s" min="-10000.0" max="10000.0" start="0.0"/>
     </ScalarVariable>
-    <ScalarVariable name="init.velocity_error.down" valueReference="22" description="Initial velocity error, down [m/s]" causality="parameter" variability="fixed">
+    <ScalarVariable name="init.velocity_error.down" valueReference="54" description="Initial velocity error, down [m/s]" causality="parameter" variability="fixed">
       <Real unit="m/s" min="-10000.0" max="10000.0" start="0.0"/>
     </ScalarVariable>
-    <ScalarVariable name="init.position_error.north" valueReference="23" description="Initial position error, north [m]" causality="parameter" variability="fixed">
+    <ScalarVariable name="init.position_error.north" valueReference="55" description="Initial position error, north [m]" causality="parameter" variability="fixed">
       <Real unit="m" min="-10000000.0" max="10000000.0" start="0.0"/>
     </ScalarVariable>
-    <ScalarVariable name="init.position_error.east" valueReference="24" description="Initial position error, east [m]" causality="parameter" variability="fixed">
+    <ScalarVariable name="init.position_error.east" valueReference="56" description="Initial position error, east [m]" causality="parameter" variability="fixed">
       <Real unit="m" min="-10000000.0" max="10000000.0" start="0.0"/>
     </ScalarVariable>
-    <ScalarVariable name="init.position_error.down" valueReference="25" description="Initial position error, down [m]" causality="parameter" variability="fixed">
+    <ScalarVariable name="init.position_error.down" valueReference="57" description="Initial position error, down [m]" causality="parameter" variability="fixed">
       <Real unit="m" min="-10000000.0" max="10000000.0" start="0.0"/>
     </ScalarVariable>
-    <ScalarVariable name="earth.g" valueReference="26" description="Gravity magnitude, &gt; 0 [m/s2]" causality="parameter" variability="fixed">
+    <ScalarVariable name="init.attitude_sigma.north" valueReference="58" description="Initial attitude uncertainty 1-sigma (alignment), north [rad]" causality="parameter" variability="fixed">
+      <Real unit="rad" displayUnit="deg" min="0.0" max="1.0" start="0.0"/>
+    </ScalarVariable>
+    <ScalarVariable name="init.attitude_sigma.east" valueReference="59" description="Initial attitude uncertainty 1-sigma (alignment), east [rad]" causality="parameter" variability="fixed">
+      <Real unit="rad" displayUnit="deg" min="0.0" max="1.0" start="0.0"/>
+    </ScalarVariable>
+    <ScalarVariable name="init.attitude_sigma.down" valueReference="60" description="Initial attitude uncertainty 1-sigma (alignment), down [rad]" causality="parameter" variability="fixed">
+      <Real unit="rad" displayUnit="deg" min="0.0" max="1.0" start="0.0"/>
+    </ScalarVariable>
+    <ScalarVariable name="init.velocity_sigma.north" valueReference="61" description="Initial velocity uncertainty 1-sigma, north [m/s]" causality="parameter" variability="fixed">
+      <Real unit="m/s" min="0.0" max="10000.0" start="0.0"/>
+    </ScalarVariable>
+    <ScalarVariable name="init.velocity_sigma.east" valueReference="62" description="Initial velocity uncertainty 1-sigma, east [m/s]" causality="parameter" variability="fixed">
+      <Real unit="m/s" min="0.0" max="10000.0" start="0.0"/>
+    </ScalarVariable>
+    <ScalarVariable name="init.velocity_sigma.down" valueReference="63" description="Initial velocity uncertainty 1-sigma, down [m/s]" causality="parameter" variability="fixed">
+      <Real unit="m/s" min="0.0" max="10000.0" start="0.0"/>
+    </ScalarVariable>
+    <ScalarVariable name="init.position_sigma.north" valueReference="64" description="Initial position uncertainty 1-sigma, north [m]" causality="parameter" variability="fixed">
+      <Real unit="m" min="0.0" max="10000000.0" start="0.0"/>
+    </ScalarVariable>
+    <ScalarVariable name="init.position_sigma.east" valueReference="65" description="Initial position uncertainty 1-sigma, east [m]" causality="parameter" variability="fixed">
+      <Real unit="m" min="0.0" max="10000000.0" start="0.0"/>
+    </ScalarVariable>
+    <ScalarVariable name="init.position_sigma.down" valueReference="66" description="Initial position uncertainty 1-sigma, down [m]" causality="parameter" variability="fixed">
+      <Real unit="m" min="0.0" max="10000000.0" start="0.0"/>
+    </ScalarVariable>
+    <ScalarVariable name="earth.model" valueReference="67" description="Earth model: 0 = sphere (earth.radius, earth.g), 1 = WGS-84 (radii of curvature, Somigliana gravity); WGS-84 needs mode 2 or 3" causality="parameter" variability="fixed">
+      <Integer min="0" max="1" start="0"/>
+    </ScalarVariable>
+    <ScalarVariable name="earth.g" valueReference="68" description="Gravity magnitude, &gt; 0 [m/s2]" causality="parameter" variability="fixed">
       <Real unit="m/s2" min="0.1" max="100.0" start="9.81"/>
     </ScalarVariable>
-    <ScalarVariable name="earth.radius" valueReference="27" description="Earth radius, &gt; 0 [m]" causality="parameter" variability="fixed">
+    <ScalarVariable name="earth.radius" valueReference="69" description="Earth radius, &gt; 0 [m]" causality="parameter" variability="fixed">
       <Real unit="m" displayUnit="km" min="100000.0" max="100000000.0" start="6371000.0"/>
     </ScalarVariable>
-    <ScalarVariable name="earth.rate" valueReference="28" description="Earth rotation rate [rad/s]" causality="parameter" variability="fixed">
+    <ScalarVariable name="earth.rate" valueReference="70" description="Earth rotation rate [rad/s]" causality="parameter" variability="fixed">
       <Real unit="rad/s" displayUnit="deg/h" min="0.0" max="0.001" start="7.292115e-05"/>
     </ScalarVariable>
-    <ScalarVariable name="latitude" valueReference="29" description="Latitude, |latitude| &lt; 90 deg in earth_rate mode [rad]" causality="parameter" variability="fixed">
+    <ScalarVariable name="latitude" valueReference="71" description="Latitude, |latitude| &lt; 90 deg in earth_rate mode; mode 3 reads truth.latitude [rad]" causality="parameter" variability="fixed">
       <Real unit="rad" displayUnit="deg" min="-1.5707963267948966" max="1.5707963267948966" start="0.9599"/>
     </ScalarVariable>
-    <ScalarVariable name="vertical_channel" valueReference="30" description="Vertical channel: 0 = integrate (no gravity feedback), 1 = inertial (2g/R feedback, unstable), 2 = aided (vertical errors held at 0)" causality="parameter" variability="fixed">
+    <ScalarVariable name="vertical_channel" valueReference="72" description="Vertical channel: 0 = integrate (no gravity feedback), 1 = inertial (2g/R feedback, unstable), 2 = aided (vertical errors held at 0)" causality="parameter" variability="fixed">
       <Integer min="0" max="2" start="0"/>
     </ScalarVariable>
-    <ScalarVariable name="seed" valueReference="31" description="Key of the run's Philox4x64-10 random stream" causality="parameter" variability="fixed">
+    <ScalarVariable name="seed" valueReference="73" description="Key of the run's Philox4x64-10 random stream" causality="parameter" variability="fixed">
       <Integer min="0" max="2147483647" start="1"/>
     </ScalarVariable>
-    <ScalarVariable name="noise_enabled" valueReference="32" description="Draw the random error sources; false gives the deterministic response (sigma outputs unchanged)" causality="parameter" variability="fixed">
+    <ScalarVariable name="noise_enabled" valueReference="74" description="Draw the random error sources; false gives the deterministic response (sigma outputs unchanged)" causality="parameter" variability="fixed">
       <Boolean start="true"/>
     </ScalarVariable>
-    <ScalarVariable name="gyro.bias_input.x" valueReference="33" description="Gyro error input: bias signal, held over each step, axis x (north) [rad/s]" causality="input" variability="continuous">
+    <ScalarVariable name="gyro.bias_input.x" valueReference="75" description="Gyro error input: bias signal, held over each step, axis x (north) [rad/s]" causality="input" variability="continuous">
       <Real unit="rad/s" displayUnit="deg/h" start="0.0"/>
     </ScalarVariable>
-    <ScalarVariable name="gyro.bias_input.y" valueReference="34" description="Gyro error input: bias signal, held over each step, axis y (east) [rad/s]" causality="input" variability="continuous">
+    <ScalarVariable name="gyro.bias_input.y" valueReference="76" description="Gyro error input: bias signal, held over each step, axis y (east) [rad/s]" causality="input" variability="continuous">
       <Real unit="rad/s" displayUnit="deg/h" start="0.0"/>
     </ScalarVariable>
-    <ScalarVariable name="gyro.bias_input.z" valueReference="35" description="Gyro error input: bias signal, held over each step, axis z (down) [rad/s]" causality="input" variability="continuous">
+    <ScalarVariable name="gyro.bias_input.z" valueReference="77" description="Gyro error input: bias signal, held over each step, axis z (down) [rad/s]" causality="input" variability="continuous">
       <Real unit="rad/s" displayUnit="deg/h" start="0.0"/>
     </ScalarVariable>
-    <ScalarVariable name="gyro.noise_input.x" valueReference="36" description="Gyro error input: noise signal, held over each step (sigma = density/sqrt(h)), axis x (north) [rad/s]" causality="input" variability="continuous">
+    <ScalarVariable name="gyro.noise_input.x" valueReference="78" description="Gyro error input: noise signal, held over each step (sigma = density/sqrt(h)), axis x (north) [rad/s]" causality="input" variability="continuous">
       <Real unit="rad/s" displayUnit="deg/h" start="0.0"/>
     </ScalarVariable>
-    <ScalarVariable name="gyro.noise_input.y" valueReference="37" description="Gyro error input: noise signal, held over each step (sigma = density/sqrt(h)), axis y (east) [rad/s]" causality="input" variability="continuous">
+    <ScalarVariable name="gyro.noise_input.y" valueReference="79" description="Gyro error input: noise signal, held over each step (sigma = density/sqrt(h)), axis y (east) [rad/s]" causality="input" variability="continuous">
       <Real unit="rad/s" displayUnit="deg/h" start="0.0"/>
     </ScalarVariable>
-    <ScalarVariable name="gyro.noise_input.z" valueReference="38" description="Gyro error input: noise signal, held over each step (sigma = density/sqrt(h)), axis z (down) [rad/s]" causality="input" variability="continuous">
+    <ScalarVariable name="gyro.noise_input.z" valueReference="80" description="Gyro error input: noise signal, held over each step (sigma = density/sqrt(h)), axis z (down) [rad/s]" causality="input" variability="continuous">
       <Real unit="rad/s" displayUnit="deg/h" start="0.0"/>
     </ScalarVariable>
-    <ScalarVariable name="accel.bias_input.x" valueReference="39" description="Accelerometer error input: bias signal, held over each step, axis x (north) [m/s2]" causality="input" variability="continuous">
+    <ScalarVariable name="accel.bias_input.x" valueReference="81" description="Accelerometer error input: bias signal, held over each step, axis x (north) [m/s2]" causality="input" variability="continuous">
       <Real unit="m/s2" displayUnit="ug" start="0.0"/>
     </ScalarVariable>
-    <ScalarVariable name="accel.bias_input.y" valueReference="40" description="Accelerometer error input: bias signal, held over each step, axis y (east) [m/s2]" causality="input" variability="continuous">
+    <ScalarVariable name="accel.bias_input.y" valueReference="82" description="Accelerometer error input: bias signal, held over each step, axis y (east) [m/s2]" causality="input" variability="continuous">
       <Real unit="m/s2" displayUnit="ug" start="0.0"/>
     </ScalarVariable>
-    <ScalarVariable name="accel.bias_input.z" valueReference="41" description="Accelerometer error input: bias signal, held over each step, axis z (down) [m/s2]" causality="input" variability="continuous">
+    <ScalarVariable name="accel.bias_input.z" valueReference="83" description="Accelerometer error input: bias signal, held over each step, axis z (down) [m/s2]" causality="input" variability="continuous">
       <Real unit="m/s2" displayUnit="ug" start="0.0"/>
     </ScalarVariable>
-    <ScalarVariable name="accel.noise_input.x" valueReference="42" description="Accelerometer error input: noise signal, held over each step (sigma = density/sqrt(h)), axis x (north) [m/s2]" causality="input" variability="continuous">
+    <ScalarVariable name="accel.noise_input.x" valueReference="84" description="Accelerometer error input: noise signal, held over each step (sigma = density/sqrt(h)), axis x (north) [m/s2]" causality="input" variability="continuous">
       <Real unit="m/s2" displayUnit="ug" start="0.0"/>
     </ScalarVariable>
-    <ScalarVariable name="accel.noise_input.y" valueReference="43" description="Accelerometer error input: noise signal, held over each step (sigma = density/sqrt(h)), axis y (east) [m/s2]" causality="input" variability="continuous">
+    <ScalarVariable name="accel.noise_input.y" valueReference="85" description="Accelerometer error input: noise signal, held over each step (sigma = density/sqrt(h)), axis y (east) [m/s2]" causality="input" variability="continuous">
       <Real unit="m/s2" displayUnit="ug" start="0.0"/>
     </ScalarVariable>
-    <ScalarVariable name="accel.noise_input.z" valueReference="44" description="Accelerometer error input: noise signal, held over each step (sigma = density/sqrt(h)), axis z (down) [m/s2]" causality="input" variability="continuous">
+    <ScalarVariable name="accel.noise_input.z" valueReference="86" description="Accelerometer error input: noise signal, held over each step (sigma = density/sqrt(h)), axis z (down) [m/s2]" causality="input" variability="continuous">
       <Real unit="m/s2" displayUnit="ug" start="0.0"/>
     </ScalarVariable>
-    <ScalarVariable name="attitude_error.north" valueReference="45" description="Attitude error phi, north [rad]" causality="output" variability="continuous">
+    <ScalarVariable name="truth.latitude" valueReference="87" description="True geodetic latitude, |latitude| &lt; 90 deg [rad] (mode 3; start: at rest, level, north-facing)" causality="input" variability="continuous">
+      <Real unit="rad" displayUnit="deg" min="-1.5707963267948966" max="1.5707963267948966" start="0.9599"/>
+    </ScalarVariable>
+    <ScalarVariable name="truth.height" valueReference="88" description="True height above the ellipsoid (sphere) [m] (mode 3; start: at rest, level, north-facing)" causality="input" variability="continuous">
+      <Real unit="m" min="-20000.0" max="100000000.0" start="0.0"/>
+    </ScalarVariable>
+    <ScalarVariable name="truth.velocity.north" valueReference="89" description="True velocity relative to the Earth, north [m/s] (mode 3; start: at rest, level, north-facing)" causality="input" variability="continuous">
+      <Real unit="m/s" min="-100000.0" max="100000.0" start="0.0"/>
+    </ScalarVariable>
+    <ScalarVariable name="truth.velocity.east" valueReference="90" description="True velocity relative to the Earth, east [m/s] (mode 3; start: at rest, level, north-facing)" causality="input" variability="continuous">
+      <Real unit="m/s" min="-100000.0" max="100000.0" start="0.0"/>
+    </ScalarVariable>
+    <ScalarVariable name="truth.velocity.down" valueReference="91" description="True velocity relative to the Earth, down [m/s] (mode 3; start: at rest, level, north-facing)" causality="input" variability="continuous">
+      <Real unit="m/s" min="-100000.0" max="100000.0" start="0.0"/>
+    </ScalarVariable>
+    <ScalarVariable name="truth.attitude.roll" valueReference="92" description="True body-to-NED Euler angle (z-y-x), roll [rad] (mode 3; start: at rest, level, north-facing)" causality="input" variability="continuous">
+      <Real unit="rad" displayUnit="deg" min="-1000.0" max="1000.0" start="0.0"/>
+    </ScalarVariable>
+    <ScalarVariable name="truth.attitude.pitch" valueReference="93" description="True body-to-NED Euler angle (z-y-x), pitch [rad] (mode 3; start: at rest, level, north-facing)" causality="input" variability="continuous">
+      <Real unit="rad" displayUnit="deg" min="-1.5707963267948966" max="1.5707963267948966" start="0.0"/>
+    </ScalarVariable>
+    <ScalarVariable name="truth.attitude.heading" valueReference="94" description="True body-to-NED Euler angle (z-y-x), heading [rad] (mode 3; start: at rest, level, north-facing)" causality="input" variability="continuous">
+      <Real unit="rad" displayUnit="deg" min="-1000.0" max="1000.0" start="0.0"/>
+    </ScalarVariable>
+    <ScalarVariable name="truth.specific_force.x" valueReference="95" description="True specific force, body axis x: what a perfect accelerometer reads [m/s2] (mode 3; start: at rest, level, north-facing)" causality="input" variability="continuous">
+      <Real unit="m/s2" min="-100000.0" max="100000.0" start="0.0"/>
+    </ScalarVariable>
+    <ScalarVariable name="truth.specific_force.y" valueReference="96" description="True specific force, body axis y: what a perfect accelerometer reads [m/s2] (mode 3; start: at rest, level, north-facing)" causality="input" variability="continuous">
+      <Real unit="m/s2" min="-100000.0" max="100000.0" start="0.0"/>
+    </ScalarVariable>
+    <ScalarVariable name="truth.specific_force.z" valueReference="97" description="True specific force, body axis z: what a perfect accelerometer reads [m/s2] (mode 3; start: at rest, level, north-facing)" causality="input" variability="continuous">
+      <Real unit="m/s2" min="-100000.0" max="100000.0" start="-9.81"/>
+    </ScalarVariable>
+    <ScalarVariable name="truth.angular_rate.x" valueReference="98" description="True inertial angular rate, body axis x: what a perfect gyro reads [rad/s] (mode 3; start: at rest, level, north-facing)" causality="input" variability="continuous">
+      <Real unit="rad/s" displayUnit="deg/s" min="-1000.0" max="1000.0" start="4.182771036239196e-05"/>
+    </ScalarVariable>
+    <ScalarVariable name="truth.angular_rate.y" valueReference="99" description="True inertial angular rate, body axis y: what a perfect gyro reads [rad/s] (mode 3; start: at rest, level, north-facing)" causality="input" variability="continuous">
+      <Real unit="rad/s" displayUnit="deg/s" min="-1000.0" max="1000.0" start="0.0"/>
+    </ScalarVariable>
+    <ScalarVariable name="truth.angular_rate.z" valueReference="100" description="True inertial angular rate, body axis z: what a perfect gyro reads [rad/s] (mode 3; start: at rest, level, north-facing)" causality="input" variability="continuous">
+      <Real unit="rad/s" displayUnit="deg/s" min="-1000.0" max="1000.0" start="-5.973220875844411e-05"/>
+    </ScalarVariable>
+    <ScalarVariable name="attitude_error.north" valueReference="101" description="Attitude error phi, north [rad]" causality="output" variability="continuous">
       <Real unit="rad" displayUnit="deg"/>
     </ScalarVariable>
-    <ScalarVariable name="attitude_error.east" valueReference="46" description="Attitude error phi, east [rad]" causality="output" variability="continuous">
+    <ScalarVariable name="attitude_error.east" valueReference="102" description="Attitude error phi, east [rad]" causality="output" variability="continuous">
       <Real unit="rad" displayUnit="deg"/>
     </ScalarVariable>
-    <ScalarVariable name="attitude_error.down" valueReference="47" description="Attitude error phi, down [rad]" causality="output" variability="continuous">
+    <ScalarVariable name="attitude_error.down" valueReference="103" description="Attitude error phi, down [rad]" causality="output" variability="continuous">
       <Real unit="rad" displayUnit="deg"/>
     </ScalarVariable>
-    <ScalarVariable name="attitude_error.roll" valueReference="48" description="Roll error, computed minus true (= -phi north) [rad]" causality="output" variability="continuous">
+    <ScalarVariable name="attitude_error.roll" valueReference="104" description="Roll error, computed minus true (= -phi north) [rad]" causality="output" variability="continuous">
       <Real unit="rad" displayUnit="deg"/>
     </ScalarVariable>
-    <ScalarVariable name="attitude_error.pitch" valueReference="49" description="Pitch error, computed minus true (= -phi east) [rad]" causality="output" variability="continuous">
+    <ScalarVariable name="attitude_error.pitch" valueReference="105" description="Pitch error, computed minus true (= -phi east) [rad]" causality="output" variability="continuous">
       <Real unit="rad" displayUnit="deg"/>
     </ScalarVariable>
-    <ScalarVariable name="attitude_error.heading" valueReference="50" description="Heading error, computed minus true (= -phi down) [rad]" causality="output" variability="continuous">
+    <ScalarVariable name="attitude_error.heading" valueReference="106" description="Heading error, computed minus true (= -phi down) [rad]" causality="output" variability="continuous">
       <Real unit="rad" displayUnit="deg"/>
     </ScalarVariable>
-    <ScalarVariable name="velocity_error.north" valueReference="51" description="Velocity error, north [m/s]" causality="output" variability="continuous">
+    <ScalarVariable name="velocity_error.north" valueReference="107" description="Velocity error, north [m/s]" causality="output" variability="continuous">
       <Real unit="m/s"/>
     </ScalarVariable>
-    <ScalarVariable name="velocity_error.east" valueReference="52" description="Velocity error, east [m/s]" causality="output" variability="continuous">
+    <ScalarVariable name="velocity_error.east" valueReference="108" description="Velocity error, east [m/s]" causality="output" variability="continuous">
       <Real unit="m/s"/>
     </ScalarVariable>
-    <ScalarVariable name="velocity_error.down" valueReference="53" description="Velocity error, down [m/s]" causality="output" variability="continuous">
+    <ScalarVariable name="velocity_error.down" valueReference="109" description="Velocity error, down [m/s]" causality="output" variability="continuous">
       <Real unit="m/s"/>
     </ScalarVariable>
-    <ScalarVariable name="position_error.north" valueReference="54" description="Position error, north [m]" causality="output" variability="continuous">
+    <ScalarVariable name="position_error.north" valueReference="110" description="Position error, north [m]" causality="output" variability="continuous">
       <Real unit="m"/>
     </ScalarVariable>
-    <ScalarVariable name="position_error.east" valueReference="55" description="Position error, east [m]" causality="output" variability="continuous">
+    <ScalarVariable name="position_error.east" valueReference="111" description="Position error, east [m]" causality="output" variability="continuous">
       <Real unit="m"/>
     </ScalarVariable>
-    <ScalarVariable name="position_error.down" valueReference="56" description="Position error, down [m]" causality="output" variability="continuous">
+    <ScalarVariable name="position_error.down" valueReference="112" description="Position error, down [m]" causality="output" variability="continuous">
       <Real unit="m"/>
     </ScalarVariable>
-    <ScalarVariable name="gyro.total_error.x" valueReference="57" description="Gyro error now, axis x (north): bias, inputs and bias states, white noise excluded [rad/s]" causality="output" variability="continuous">
+    <ScalarVariable name="gyro.total_error.x" valueReference="113" description="Gyro error now, axis x (north): bias, inputs and bias states, white noise excluded [rad/s]" causality="output" variability="continuous">
       <Real unit="rad/s" displayUnit="deg/h"/>
     </ScalarVariable>
-    <ScalarVariable name="gyro.total_error.y" valueReference="58" description="Gyro error now, axis y (east): bias, inputs and bias states, white noise excluded [rad/s]" causality="output" variability="continuous">
+    <ScalarVariable name="gyro.total_error.y" valueReference="114" description="Gyro error now, axis y (east): bias, inputs and bias states, white noise excluded [rad/s]" causality="output" variability="continuous">
       <Real unit="rad/s" displayUnit="deg/h"/>
     </ScalarVariable>
-    <ScalarVariable name="gyro.total_error.z" valueReference="59" description="Gyro error now, axis z (down): bias, inputs and bias states, white noise excluded [rad/s]" causality="output" variability="continuous">
+    <ScalarVariable name="gyro.total_error.z" valueReference="115" description="Gyro error now, axis z (down): bias, inputs and bias states, white noise excluded [rad/s]" causality="output" variability="continuous">
       <Real unit="rad/s" displayUnit="deg/h"/>
     </ScalarVariable>
-    <ScalarVariable name="accel.total_error.x" valueReference="60" description="Accelerometer error now, axis x (north): bias, inputs and bias states, white noise excluded [m/s2]" causality="output" variability="continuous">
+    <ScalarVariable name="accel.total_error.x" valueReference="116" description="Accelerometer error now, axis x (north): bias, inputs and bias states, white noise excluded [m/s2]" causality="output" variability="continuous">
       <Real unit="m/s2" displayUnit="ug"/>
     </ScalarVariable>
-    <ScalarVariable name="accel.total_error.y" valueReference="61" description="Accelerometer error now, axis y (east): bias, inputs and bias states, white noise excluded [m/s2]" causality="output" variability="continuous">
+    <ScalarVariable name="accel.total_error.y" valueReference="117" description="Accelerometer error now, axis y (east): bias, inputs and bias states, white noise excluded [m/s2]" causality="output" variability="continuous">
       <Real unit="m/s2" displayUnit="ug"/>
     </ScalarVariable>
-    <ScalarVariable name="accel.total_error.z" valueReference="62" description="Accelerometer error now, axis z (down): bias, inputs and bias states, white noise excluded [m/s2]" causality="output" variability="continuous">
+    <ScalarVariable name="accel.total_error.z" valueReference="118" description="Accelerometer error now, axis z (down): bias, inputs and bias states, white noise excluded [m/s2]" causality="output" variability="continuous">
       <Real unit="m/s2" displayUnit="ug"/>
     </ScalarVariable>
-    <ScalarVariable name="position_error.horizontal" valueReference="63" description="Horizontal position error sqrt(north^2 + east^2) [m]" causality="output" variability="continuous">
+    <ScalarVariable name="position_error.horizontal" valueReference="119" description="Horizontal position error sqrt(north^2 + east^2) [m]" causality="output" variability="continuous">
       <Real unit="m"/>
     </ScalarVariable>
-    <ScalarVariable name="sigma.attitude.north" valueReference="64" description="Predicted 1-sigma of the attitude error, north [rad]" causality="output" variability="continuous">
+    <ScalarVariable name="sigma.attitude.north" valueReference="120" description="Predicted 1-sigma of the attitude error, north [rad]" causality="output" variability="continuous">
       <Real unit="rad" displayUnit="deg"/>
     </ScalarVariable>
-    <ScalarVariable name="sigma.attitude.east" valueReference="65" description="Predicted 1-sigma of the attitude error, east [rad]" causality="output" variability="continuous">
+    <ScalarVariable name="sigma.attitude.east" valueReference="121" description="Predicted 1-sigma of the attitude error, east [rad]" causality="output" variability="continuous">
       <Real unit="rad" displayUnit="deg"/>
     </ScalarVariable>
-    <ScalarVariable name="sigma.attitude.down" valueReference="66" description="Predicted 1-sigma of the attitude error, down [rad]" causality="output" variability="continuous">
+    <ScalarVariable name="sigma.attitude.down" valueReference="122" description="Predicted 1-sigma of the attitude error, down [rad]" causality="output" variability="continuous">
       <Real unit="rad" displayUnit="deg"/>
     </ScalarVariable>
-    <ScalarVariable name="sigma.velocity.north" valueReference="67" description="Predicted 1-sigma of the velocity error, north [m/s]" causality="output" variability="continuous">
+    <ScalarVariable name="sigma.velocity.north" valueReference="123" description="Predicted 1-sigma of the velocity error, north [m/s]" causality="output" variability="continuous">
       <Real unit="m/s"/>
     </ScalarVariable>
-    <ScalarVariable name="sigma.velocity.east" valueReference="68" description="Predicted 1-sigma of the velocity error, east [m/s]" causality="output" variability="continuous">
+    <ScalarVariable name="sigma.velocity.east" valueReference="124" description="Predicted 1-sigma of the velocity error, east [m/s]" causality="output" variability="continuous">
       <Real unit="m/s"/>
     </ScalarVariable>
-    <ScalarVariable name="sigma.velocity.down" valueReference="69" description="Predicted 1-sigma of the velocity error, down [m/s]" causality="output" variability="continuous">
+    <ScalarVariable name="sigma.velocity.down" valueReference="125" description="Predicted 1-sigma of the velocity error, down [m/s]" causality="output" variability="continuous">
       <Real unit="m/s"/>
     </ScalarVariable>
-    <ScalarVariable name="sigma.position.north" valueReference="70" description="Predicted 1-sigma of the position error, north [m]" causality="output" variability="continuous">
+    <ScalarVariable name="sigma.position.north" valueReference="126" description="Predicted 1-sigma of the position error, north [m]" causality="output" variability="continuous">
       <Real unit="m"/>
     </ScalarVariable>
-    <ScalarVariable name="sigma.position.east" valueReference="71" description="Predicted 1-sigma of the position error, east [m]" causality="output" variability="continuous">
+    <ScalarVariable name="sigma.position.east" valueReference="127" description="Predicted 1-sigma of the position error, east [m]" causality="output" variability="continuous">
       <Real unit="m"/>
     </ScalarVariable>
-    <ScalarVariable name="sigma.position.down" valueReference="72" description="Predicted 1-sigma of the position error, down [m]" causality="output" variability="continuous">
+    <ScalarVariable name="sigma.position.down" valueReference="128" description="Predicted 1-sigma of the position error, down [m]" causality="output" variability="continuous">
       <Real unit="m"/>
     </ScalarVariable>
-    <ScalarVariable name="sigma.position.horizontal" valueReference="73" description="Predicted horizontal position error DRMS, sqrt(sigma north^2 + sigma east^2): the RMS of position_error.horizontal [m]" causality="output" variability="continuous">
+    <ScalarVariable name="sigma.position.horizontal" valueReference="129" description="Predicted horizontal position error DRMS, sqrt(sigma north^2 + sigma east^2): the RMS of position_error.horizontal [m]" causality="output" variability="continuous">
       <Real unit="m"/>
     </ScalarVariable>
   </ModelVariables>
   <ModelStructure>
     <Outputs>
-      <Unknown index="46" dependencies=""/>
-      <Unknown index="47" dependencies=""/>
-      <Unknown index="48" dependencies=""/>
-      <Unknown index="49" dependencies=""/>
-      <Unknown index="50" dependencies=""/>
-      <Unknown index="51" dependencies=""/>
-      <Unknown index="52" dependencies=""/>
-      <Unknown index="53" dependencies=""/>
-      <Unknown index="54" dependencies=""/>
-      <Unknown index="55" dependencies=""/>
-      <Unknown index="56" dependencies=""/>
-      <Unknown index="57" dependencies=""/>
-      <Unknown index="58" dependencies=""/>
-      <Unknown index="59" dependencies=""/>
-      <Unknown index="60" dependencies=""/>
-      <Unknown index="61" dependencies=""/>
-      <Unknown index="62" dependencies=""/>
-      <Unknown index="63" dependencies=""/>
-      <Unknown index="64" dependencies=""/>
-      <Unknown index="65" dependencies=""/>
-      <Unknown index="66" dependencies=""/>
-      <Unknown index="67" dependencies=""/>
-      <Unknown index="68" dependencies=""/>
-      <Unknown index="69" dependencies=""/>
-      <Unknown index="70" dependencies=""/>
-      <Unknown index="71" dependencies=""/>
-      <Unknown index="72" dependencies=""/>
-      <Unknown index="73" dependencies=""/>
-      <Unknown index="74" dependencies=""/>
+      <Unknown index="102" dependencies=""/>
+      <Unknown index="103" dependencies=""/>
+      <Unknown index="104" dependencies=""/>
+      <Unknown index="105" dependencies=""/>
+      <Unknown index="106" dependencies=""/>
+      <Unknown index="107" dependencies=""/>
+      <Unknown index="108" dependencies=""/>
+      <Unknown index="109" dependencies=""/>
+      <Unknown index="110" dependencies=""/>
+      <Unknown index="111" dependencies=""/>
+      <Unknown index="112" dependencies=""/>
+      <Unknown index="113" dependencies=""/>
+      <Unknown index="114" dependencies=""/>
+      <Unknown index="115" dependencies=""/>
+      <Unknown index="116" dependencies=""/>
+      <Unknown index="117" dependencies=""/>
+      <Unknown index="118" dependencies=""/>
+      <Unknown index="119" dependencies=""/>
+      <Unknown index="120" dependencies=""/>
+      <Unknown index="121" dependencies=""/>
+      <Unknown index="122" dependencies=""/>
+      <Unknown index="123" dependencies=""/>
+      <Unknown index="124" dependencies=""/>
+      <Unknown index="125" dependencies=""/>
+      <Unknown index="126" dependencies=""/>
+      <Unknown index="127" dependencies=""/>
+      <Unknown index="128" dependencies=""/>
+      <Unknown index="129" dependencies=""/>
+      <Unknown index="130" dependencies=""/>
     </Outputs>
     <InitialUnknowns>
-      <Unknown index="46" dependencies="18"/>
-      <Unknown index="47" dependencies="19"/>
-      <Unknown index="48" dependencies="20"/>
-      <Unknown index="49" dependencies="18"/>
-      <Unknown index="50" dependencies="19"/>
-      <Unknown index="51" dependencies="20"/>
-      <Unknown index="52" dependencies="21"/>
-      <Unknown index="53" dependencies="22"/>
-      <Unknown index="54" dependencies="23 31"/>
-      <Unknown index="55" dependencies="24"/>
-      <Unknown index="56" dependencies="25"/>
-      <Unknown index="57" dependencies="26 31"/>
-      <Unknown index="58" dependencies="3 4 7 11 32 33 34 37"/>
-      <Unknown index="59" dependencies="3 4 8 11 32 33 35 38"/>
-      <Unknown index="60" dependencies="3 4 9 11 32 33 36 39"/>
-      <Unknown index="61" dependencies="3 4 11 12 15 32 33 40 43"/>
-      <Unknown index="62" dependencies="3 4 11 12 16 32 33 41 44"/>
-      <Unknown index="63" dependencies="3 4 11 12 17 32 33 42 45"/>
-      <Unknown index="64" dependencies="24 25"/>
-      <Unknown index="65" dependencies=""/>
-      <Unknown index="66" dependencies=""/>
-      <Unknown index="67" dependencies=""/>
-      <Unknown index="68" dependencies=""/>
-      <Unknown index="69" dependencies=""/>
-      <Unknown index="70" dependencies=""/>
-      <Unknown index="71" dependencies=""/>
-      <Unknown index="72" dependencies=""/>
-      <Unknown index="73" dependencies=""/>
-      <Unknown index="74" dependencies=""/>
+      <Unknown index="102" dependencies="50"/>
+      <Unknown index="103" dependencies="51"/>
+      <Unknown index="104" dependencies="52"/>
+      <Unknown index="105" dependencies="50"/>
+      <Unknown index="106" dependencies="51"/>
+      <Unknown index="107" dependencies="52"/>
+      <Unknown index="108" dependencies="53"/>
+      <Unknown index="109" dependencies="54"/>
+      <Unknown index="110" dependencies="55 73"/>
+      <Unknown index="111" dependencies="56"/>
+      <Unknown index="112" dependencies="57"/>
+      <Unknown index="113" dependencies="58 73"/>
+      <Unknown index="114" dependencies="3 4 7 32 74 75 76 79"/>
+      <Unknown index="115" dependencies="3 4 8 32 74 75 77 80"/>
+      <Unknown index="116" dependencies="3 4 9 32 74 75 78 81"/>
+      <Unknown index="117" dependencies="3 4 32 33 36 74 75 82 85"/>
+      <Unknown index="118" dependencies="3 4 32 33 37 74 75 83 86"/>
+      <Unknown index="119" dependencies="3 4 32 33 38 74 75 84 87"/>
+      <Unknown index="120" dependencies="56 57"/>
+      <Unknown index="121" dependencies=""/>
+      <Unknown index="122" dependencies=""/>
+      <Unknown index="123" dependencies=""/>
+      <Unknown index="124" dependencies=""/>
+      <Unknown index="125" dependencies=""/>
+      <Unknown index="126" dependencies=""/>
+      <Unknown index="127" dependencies=""/>
+      <Unknown index="128" dependencies=""/>
+      <Unknown index="129" dependencies=""/>
+      <Unknown index="130" dependencies=""/>
     </InitialUnknowns>
   </ModelStructure>
 </fmiModelDescription>

@@ -1,10 +1,11 @@
 <?xml version="1.0" encoding="UTF-8"?>
-<fmiModelDescription fmiVersion="3.0" modelName="SinsErrors" instantiationToken="{71ccedbe-4558-534c-a121-aa1093c9b49d}" description="Strapdown INS error dynamics (Schuler loop after Matveev, Tula State University; Earth rate; vertical channel): attitude, velocity and position errors from gyro and accelerometer noise and biases, with their predicted 1-sigma envelopes" author="SinsErrors developers" version="0.1.0" license="MIT" generationTool="sinsfmu 0.1.0 (native C99)" generationDateAndTime="2026-12-17T17:57:42Z" variableNamingConvention="structured">
+<fmiModelDescription fmiVersion="3.0" modelName="SinsErrors" instantiationToken="{944d3ebe-dac4-5ae5-9d9b-bb6f501ee22f}" description="Strapdown INS error dynamics (Schuler loop after Matveev, Tula State University; Earth rate; vertical channel): attitude, velocity and position errors from gyro and accelerometer noise and biases, with their predicted 1-sigma envelopes" author="SinsErrors developers" version="0.1.0" license="MIT" generationTool="sinsfmu 0.1.0 (native C99)" generationDateAndTime="2026-12-17T19:02:53Z" variableNamingConvention="structured">
   <CoSimulation modelIdentifier="SinsErrors" needsExecutionTool="false" canBeInstantiatedOnlyOncePerProcess="false" canGetAndSetFMUState="true" canSerializeFMUState="true" canHandleVariableCommunicationStepSize="true" hasEventMode="false"/>
   <UnitDefinitions>
     <Unit name="rad">
       <BaseUnit rad="1"/>
       <DisplayUnit name="deg" factor="57.29577951308232"/>
+      <DisplayUnit name="mrad" factor="1000.0"/>
     </Unit>
     <Unit name="rad/s">
       <BaseUnit rad="1" s="-1"/>
@@ -43,6 +44,13 @@
       <DisplayUnit name="min" factor="0.016666666666666666"/>
       <DisplayUnit name="h" factor="0.0002777777777777778"/>
     </Unit>
+    <Unit name="1">
+      <DisplayUnit name="ppm" factor="1000000.0"/>
+    </Unit>
+    <Unit name="rad/s/(m/s2)">
+      <BaseUnit rad="1" s="1" m="-1"/>
+      <DisplayUnit name="(deg/h)/g" factor="2022766.7621830874"/>
+    </Unit>
   </UnitDefinitions>
   <LogCategories>
     <Category name="logStatusWarning" description="Messages with status fmi2Warning"/>
@@ -53,8 +61,8 @@
   </LogCategories>
   <DefaultExperiment startTime="0" stopTime="180" stepSize="0.01"/>
   <ModelVariables>
-    <Float64 name="time" valueReference="74" description="Simulation time [s]" causality="independent" variability="continuous" unit="s"/>
-    <Int32 name="mode" valueReference="0" description="Model: 1 = schuler (the paper's decoupled channels), 2 = earth_rate (Earth-rate and Coriolis coupling at latitude)" causality="parameter" variability="fixed" min="1" max="2" start="1"/>
+    <Float64 name="time" valueReference="130" description="Simulation time [s]" causality="independent" variability="continuous" unit="s"/>
+    <Int32 name="mode" valueReference="0" description="Model: 1 = schuler (the paper's decoupled channels), 2 = earth_rate (Earth-rate and Coriolis coupling at latitude), 3 = moving (the truth.* inputs drive the model)" causality="parameter" variability="fixed" min="1" max="3" start="1"/>
     <Float64 name="gyro.arw" valueReference="1" description="Gyro angle random walk, white rate noise density [rad/s0.5]" causality="parameter" variability="fixed" unit="rad/s0.5" displayUnit="deg/h0.5" min="0.0" max="0.1" start="0.0008727"/>
     <Float64 name="gyro.turn_on_bias_sigma" valueReference="2" description="Gyro turn-on bias 1-sigma, random constant per run [rad/s]" causality="parameter" variability="fixed" unit="rad/s" displayUnit="deg/h" min="0.0" max="1.0" start="0.0"/>
     <Float64 name="gyro.markov_bias_sigma" valueReference="3" description="Gyro Gauss-Markov bias steady-state 1-sigma [rad/s]" causality="parameter" variability="fixed" unit="rad/s" displayUnit="deg/h" min="0.0" max="1.0" start="0.0"/>
@@ -63,130 +71,186 @@
     <Float64 name="gyro.bias.x" valueReference="6" description="Gyro known constant bias, axis x (north) [rad/s]" causality="parameter" variability="fixed" unit="rad/s" displayUnit="deg/h" min="-1.0" max="1.0" start="0.0"/>
     <Float64 name="gyro.bias.y" valueReference="7" description="Gyro known constant bias, axis y (east) [rad/s]" causality="parameter" variability="fixed" unit="rad/s" displayUnit="deg/h" min="-1.0" max="1.0" start="0.0"/>
     <Float64 name="gyro.bias.z" valueReference="8" description="Gyro known constant bias, axis z (down) [rad/s]" causality="parameter" variability="fixed" unit="rad/s" displayUnit="deg/h" min="-1.0" max="1.0" start="0.0"/>
-    <Float64 name="accel.vrw" valueReference="9" description="Accelerometer velocity random walk, white noise density [m/s1.5]" causality="parameter" variability="fixed" unit="m/s1.5" displayUnit="m/s/h0.5" min="0.0" max="1.0" start="0.0011"/>
-    <Float64 name="accel.turn_on_bias_sigma" valueReference="10" description="Accelerometer turn-on bias 1-sigma, random constant per run [m/s2]" causality="parameter" variability="fixed" unit="m/s2" displayUnit="ug" min="0.0" max="10.0" start="0.0"/>
-    <Float64 name="accel.markov_bias_sigma" valueReference="11" description="Accelerometer Gauss-Markov bias steady-state 1-sigma [m/s2]" causality="parameter" variability="fixed" unit="m/s2" displayUnit="ug" min="0.0" max="10.0" start="0.0"/>
-    <Float64 name="accel.markov_bias_time" valueReference="12" description="Accelerometer Gauss-Markov bias correlation time, &gt; 0 [s]" causality="parameter" variability="fixed" unit="s" min="1.0" max="1000000000.0" start="100.0"/>
-    <Float64 name="accel.random_walk" valueReference="13" description="Accelerometer bias random walk density [m/s2.5]" causality="parameter" variability="fixed" unit="m/s2.5" displayUnit="ug/h0.5" min="0.0" max="0.1" start="0.0"/>
-    <Float64 name="accel.bias.x" valueReference="14" description="Accelerometer known constant bias, axis x (north) [m/s2]" causality="parameter" variability="fixed" unit="m/s2" displayUnit="ug" min="-10.0" max="10.0" start="0.0"/>
-    <Float64 name="accel.bias.y" valueReference="15" description="Accelerometer known constant bias, axis y (east) [m/s2]" causality="parameter" variability="fixed" unit="m/s2" displayUnit="ug" min="-10.0" max="10.0" start="0.0"/>
-    <Float64 name="accel.bias.z" valueReference="16" description="Accelerometer known constant bias, axis z (down) [m/s2]" causality="parameter" variability="fixed" unit="m/s2" displayUnit="ug" min="-10.0" max="10.0" start="0.0"/>
-    <Float64 name="init.attitude_error.north" valueReference="17" description="Initial attitude error phi, north [rad]" causality="parameter" variability="fixed" unit="rad" displayUnit="deg" min="-1.0" max="1.0" start="0.0"/>
-    <Float64 name="init.attitude_error.east" valueReference="18" description="Initial attitude error phi, east [rad]" causality="parameter" variability="fixed" unit="rad" displayUnit="deg" min="-1.0" max="1.0" start="0.0"/>
-    <Float64 name="init.attitude_error.down" valueReference="19" description="Initial attitude error phi, down [rad]" causality="parameter" variability="fixed" unit="rad" displayUnit="deg" min="-1.0" max="1.0" start="0.0"/>
-    <Float64 name="init.velocity_error.north" valueReference="20" description="Initial velocity error, north [m/s]" causality="parameter" variability="fixed" unit="m/s" min="-10000.0" max="10000.0" start="0.0"/>
-    <Float64 name="init.velocity_error.east" valueReference="21" description="Initial velocity error, east [m/s]" causality="parameter" variability="fixed" unit="m/s" min="-10000.0" max="10000.0" start="0.0"/>
-    <Float64 name="init.velocity_error.down" valueReference="22" description="Initial velocity error, down [m/s]" causality="parameter" variability="fixed" unit="m/s" min="-10000.0" max="10000.0" start="0.0"/>
-    <Float64 name="init.position_error.north" valueReference="23" description="Initial position error, north [m]" causality="parameter" variability="fixed" unit="m" min="-10000000.0" max="10000000.0" start="0.0"/>
-    <Float64 name="init.position_error.east" valueReference="24" description="Initial position error, east [m]" causality="parameter" variability="fixed" unit="m" min="-10000000.0" max="10000000.0" start="0.0"/>
-    <Float64 name="init.position_error.down" valueReference="25" description="Initial position error, down [m]" causality="parameter" variability="fixed" unit="m" min="-10000000.0" max="10000000.0" start="0.0"/>
-    <Float64 name="earth.g" valueReference="26" description="Gravity magnitude, &gt; 0 [m/s2]" causality="parameter" variability="fixed" unit="m/s2" min="0.1" max="100.0" start="9.81"/>
-    <Float64 name="earth.radius" valueReference="27" description="Earth radius, &gt; 0 [m]" causality="parameter" variability="fixed" unit="m" displayUnit="km" min="100000.0" max="100000000.0" start="6371000.0"/>
-    <Float64 name="earth.rate" valueReference="28" description="Earth rotation rate [rad/s]" causality="parameter" variability="fixed" unit="rad/s" displayUnit="deg/h" min="0.0" max="0.001" start="7.292115e-05"/>
-    <Float64 name="latitude" valueReference="29" description="Latitude, |latitude| &lt; 90 deg in earth_rate mode [rad]" causality="parameter" variability="fixed" unit="rad" displayUnit="deg" min="-1.5707963267948966" max="1.5707963267948966" start="0.9599"/>
-    <Int32 name="vertical_channel" valueReference="30" description="Vertical channel: 0 = integrate (no gravity feedback), 1 = inertial (2g/R feedback, unstable), 2 = aided (vertical errors held at 0)" causality="parameter" variability="fixed" min="0" max="2" start="0"/>
-    <Int32 name="seed" valueReference="31" description="Key of the run's Philox4x64-10 random stream" causality="parameter" variability="fixed" min="0" max="2147483647" start="1"/>
-    <Boolean name="noise_enabled" valueReference="32" description="Draw the random error sources; false gives the deterministic response (sigma outputs unchanged)" causality="parameter" variability="fixed" start="true"/>
-    <Float64 name="gyro.bias_input.x" valueReference="33" description="Gyro error input: bias signal, held over each step, axis x (north) [rad/s]" causality="input" variability="continuous" unit="rad/s" displayUnit="deg/h" start="0.0"/>
-    <Float64 name="gyro.bias_input.y" valueReference="34" description="Gyro error input: bias signal, held over each step, axis y (east) [rad/s]" causality="input" variability="continuous" unit="rad/s" displayUnit="deg/h" start="0.0"/>
-    <Float64 name="gyro.bias_input.z" valueReference="35" description="Gyro error input: bias signal, held over each step, axis z (down) [rad/s]" causality="input" variability="continuous" unit="rad/s" displayUnit="deg/h" start="0.0"/>
-    <Float64 name="gyro.noise_input.x" valueReference="36" description="Gyro error input: noise signal, held over each step (sigma = density/sqrt(h)), axis x (north) [rad/s]" causality="input" variability="continuous" unit="rad/s" displayUnit="deg/h" start="0.0"/>
-    <Float64 name="gyro.noise_input.y" valueReference="37" description="Gyro error input: noise signal, held over each step (sigma = density/sqrt(h)), axis y (east) [rad/s]" causality="input" variability="continuous" unit="rad/s" displayUnit="deg/h" start="0.0"/>
-    <Float64 name="gyro.noise_input.z" valueReference="38" description="Gyro error input: noise signal, held over each step (sigma = density/sqrt(h)), axis z (down) [rad/s]" causality="input" variability="continuous" unit="rad/s" displayUnit="deg/h" start="0.0"/>
-    <Float64 name="accel.bias_input.x" valueReference="39" description="Accelerometer error input: bias signal, held over each step, axis x (north) [m/s2]" causality="input" variability="continuous" unit="m/s2" displayUnit="ug" start="0.0"/>
-    <Float64 name="accel.bias_input.y" valueReference="40" description="Accelerometer error input: bias signal, held over each step, axis y (east) [m/s2]" causality="input" variability="continuous" unit="m/s2" displayUnit="ug" start="0.0"/>
-    <Float64 name="accel.bias_input.z" valueReference="41" description="Accelerometer error input: bias signal, held over each step, axis z (down) [m/s2]" causality="input" variability="continuous" unit="m/s2" displayUnit="ug" start="0.0"/>
-    <Float64 name="accel.noise_input.x" valueReference="42" description="Accelerometer error input: noise signal, held over each step (sigma = density/sqrt(h)), axis x (north) [m/s2]" causality="input" variability="continuous" unit="m/s2" displayUnit="ug" start="0.0"/>
-    <Float64 name="accel.noise_input.y" valueReference="43" description="Accelerometer error input: noise signal, held over each step (sigma = density/sqrt(h)), axis y (east) [m/s2]" causality="input" variability="continuous" unit="m/s2" displayUnit="ug" start="0.0"/>
-    <Float64 name="accel.noise_input.z" valueReference="44" description="Accelerometer error input: noise signal, held over each step (sigma = density/sqrt(h)), axis z (down) [m/s2]" causality="input" variability="continuous" unit="m/s2" displayUnit="ug" start="0.0"/>
-    <Float64 name="attitude_error.north" valueReference="45" description="Attitude error phi, north [rad]" causality="output" variability="continuous" unit="rad" displayUnit="deg"/>
-    <Float64 name="attitude_error.east" valueReference="46" description="Attitude error phi, east [rad]" causality="output" variability="continuous" unit="rad" displayUnit="deg"/>
-    <Float64 name="attitude_error.down" valueReference="47" description="Attitude error phi, down [rad]" causality="output" variability="continuous" unit="rad" displayUnit="deg"/>
-    <Float64 name="attitude_error.roll" valueReference="48" description="Roll error, computed minus true (= -phi north) [rad]" causality="output" variability="continuous" unit="rad" displayUnit="deg"/>
-    <Float64 name="attitude_error.pitch" valueReference="49" description="Pitch error, computed minus true (= -phi east) [rad]" causality="output" variability="continuous" unit="rad" displayUnit="deg"/>
-    <Float64 name="attitude_error.heading" valueReference="50" description="Heading error, computed minus true (= -phi down) [rad]" causality="output" variability="continuous" unit="rad" displayUnit="deg"/>
-    <Float64 name="velocity_error.north" valueReference="51" description="Velocity error, north [m/s]" causality="output" variability="continuous" unit="m/s"/>
-    <Float64 name="velocity_error.east" valueReference="52" description="Velocity error, east [m/s]" causality="output" variability="continuous" unit="m/s"/>
-    <Float64 name="velocity_error.down" valueReference="53" description="Velocity error, down [m/s]" causality="output" variability="continuous" unit="m/s"/>
-    <Float64 name="position_error.north" valueReference="54" description="Position error, north [m]" causality="output" variability="continuous" unit="m"/>
-    <Float64 name="position_error.east" valueReference="55" description="Position error, east [m]" causality="output" variability="continuous" unit="m"/>
-    <Float64 name="position_error.down" valueReference="56" description="Position error, down [m]" causality="output" variability="continuous" unit="m"/>
-    <Float64 name="gyro.total_error.x" valueReference="57" description="Gyro error now, axis x (north): bias, inputs and bias states, white noise excluded [rad/s]" causality="output" variability="continuous" unit="rad/s" displayUnit="deg/h"/>
-    <Float64 name="gyro.total_error.y" valueReference="58" description="Gyro error now, axis y (east): bias, inputs and bias states, white noise excluded [rad/s]" causality="output" variability="continuous" unit="rad/s" displayUnit="deg/h"/>
-    <Float64 name="gyro.total_error.z" valueReference="59" description="Gyro error now, axis z (down): bias, inputs and bias states, white noise excluded [rad/s]" causality="output" variability="continuous" unit="rad/s" displayUnit="deg/h"/>
-    <Float64 name="accel.total_error.x" valueReference="60" description="Accelerometer error now, axis x (north): bias, inputs and bias states, white noise excluded [m/s2]" causality="output" variability="continuous" unit="m/s2" displayUnit="ug"/>
-    <Float64 name="accel.total_error.y" valueReference="61" description="Accelerometer error now, axis y (east): bias, inputs and bias states, white noise excluded [m/s2]" causality="output" variability="continuous" unit="m/s2" displayUnit="ug"/>
-    <Float64 name="accel.total_error.z" valueReference="62" description="Accelerometer error now, axis z (down): bias, inputs and bias states, white noise excluded [m/s2]" causality="output" variability="continuous" unit="m/s2" displayUnit="ug"/>
-    <Float64 name="position_error.horizontal" valueReference="63" description="Horizontal position error sqrt(north^2 + east^2) [m]" causality="output" variability="continuous" unit="m"/>
-    <Float64 name="sigma.attitude.north" valueReference="64" description="Predicted 1-sigma of the attitude error, north [rad]" causality="output" variability="continuous" unit="rad" displayUnit="deg"/>
-    <Float64 name="sigma.attitude.east" valueReference="65" description="Predicted 1-sigma of the attitude error, east [rad]" causality="output" variability="continuous" unit="rad" displayUnit="deg"/>
-    <Float64 name="sigma.attitude.down" valueReference="66" description="Predicted 1-sigma of the attitude error, down [rad]" causality="output" variability="continuous" unit="rad" displayUnit="deg"/>
-    <Float64 name="sigma.velocity.north" valueReference="67" description="Predicted 1-sigma of the velocity error, north [m/s]" causality="output" variability="continuous" unit="m/s"/>
-    <Float64 name="sigma.velocity.east" valueReference="68" description="Predicted 1-sigma of the velocity error, east [m/s]" causality="output" variability="continuous" unit="m/s"/>
-    <Float64 name="sigma.velocity.down" valueReference="69" description="Predicted 1-sigma of the velocity error, down [m/s]" causality="output" variability="continuous" unit="m/s"/>
-    <Float64 name="sigma.position.north" valueReference="70" description="Predicted 1-sigma of the position error, north [m]" causality="output" variability="continuous" unit="m"/>
-    <Float64 name="sigma.position.east" valueReference="71" description="Predicted 1-sigma of the position error, east [m]" causality="output" variability="continuous" unit="m"/>
-    <Float64 name="sigma.position.down" valueReference="72" description="Predicted 1-sigma of the position error, down [m]" causality="output" variability="continuous" unit="m"/>
-    <Float64 name="sigma.position.horizontal" valueReference="73" description="Predicted horizontal position error DRMS, sqrt(sigma north^2 + sigma east^2): the RMS of position_error.horizontal [m]" causality="output" variability="continuous" unit="m"/>
+    <Float64 name="gyro.scale_factor.x" valueReference="9" description="Gyro known scale-factor error, axis x (north) [1]" causality="parameter" variability="fixed" unit="1" displayUnit="ppm" min="-0.1" max="0.1" start="0.0"/>
+    <Float64 name="gyro.scale_factor.y" valueReference="10" description="Gyro known scale-factor error, axis y (east) [1]" causality="parameter" variability="fixed" unit="1" displayUnit="ppm" min="-0.1" max="0.1" start="0.0"/>
+    <Float64 name="gyro.scale_factor.z" valueReference="11" description="Gyro known scale-factor error, axis z (down) [1]" causality="parameter" variability="fixed" unit="1" displayUnit="ppm" min="-0.1" max="0.1" start="0.0"/>
+    <Float64 name="gyro.scale_factor_sigma" valueReference="12" description="Gyro scale-factor error 1-sigma, random constant per run and axis [1]" causality="parameter" variability="fixed" unit="1" displayUnit="ppm" min="0.0" max="0.1" start="0.0"/>
+    <Float64 name="gyro.misalignment.xy" valueReference="13" description="Gyro known misalignment xy: axis x's sensitivity to input along y [rad]" causality="parameter" variability="fixed" unit="rad" displayUnit="mrad" min="-0.1" max="0.1" start="0.0"/>
+    <Float64 name="gyro.misalignment.xz" valueReference="14" description="Gyro known misalignment xz: axis x's sensitivity to input along z [rad]" causality="parameter" variability="fixed" unit="rad" displayUnit="mrad" min="-0.1" max="0.1" start="0.0"/>
+    <Float64 name="gyro.misalignment.yx" valueReference="15" description="Gyro known misalignment yx: axis y's sensitivity to input along x [rad]" causality="parameter" variability="fixed" unit="rad" displayUnit="mrad" min="-0.1" max="0.1" start="0.0"/>
+    <Float64 name="gyro.misalignment.yz" valueReference="16" description="Gyro known misalignment yz: axis y's sensitivity to input along z [rad]" causality="parameter" variability="fixed" unit="rad" displayUnit="mrad" min="-0.1" max="0.1" start="0.0"/>
+    <Float64 name="gyro.misalignment.zx" valueReference="17" description="Gyro known misalignment zx: axis z's sensitivity to input along x [rad]" causality="parameter" variability="fixed" unit="rad" displayUnit="mrad" min="-0.1" max="0.1" start="0.0"/>
+    <Float64 name="gyro.misalignment.zy" valueReference="18" description="Gyro known misalignment zy: axis z's sensitivity to input along y [rad]" causality="parameter" variability="fixed" unit="rad" displayUnit="mrad" min="-0.1" max="0.1" start="0.0"/>
+    <Float64 name="gyro.misalignment_sigma" valueReference="19" description="Gyro misalignment 1-sigma, random constant per run and element [rad]" causality="parameter" variability="fixed" unit="rad" displayUnit="mrad" min="0.0" max="0.1" start="0.0"/>
+    <Float64 name="gyro.g_sensitivity.xx" valueReference="20" description="Gyro known g-sensitivity xx: axis x's rate error per specific force along x [rad/s/(m/s2)]" causality="parameter" variability="fixed" unit="rad/s/(m/s2)" displayUnit="(deg/h)/g" min="-0.01" max="0.01" start="0.0"/>
+    <Float64 name="gyro.g_sensitivity.xy" valueReference="21" description="Gyro known g-sensitivity xy: axis x's rate error per specific force along y [rad/s/(m/s2)]" causality="parameter" variability="fixed" unit="rad/s/(m/s2)" displayUnit="(deg/h)/g" min="-0.01" max="0.01" start="0.0"/>
+    <Float64 name="gyro.g_sensitivity.xz" valueReference="22" description="Gyro known g-sensitivity xz: axis x's rate error per specific force along z [rad/s/(m/s2)]" causality="parameter" variability="fixed" unit="rad/s/(m/s2)" displayUnit="(deg/h)/g" min="-0.01" max="0.01" start="0.0"/>
+    <Float64 name="gyro.g_sensitivity.yx" valueReference="23" description="Gyro known g-sensitivity yx: axis y's rate error per specific force along x [rad/s/(m/s2)]" causality="parameter" variability="fixed" unit="rad/s/(m/s2)" displayUnit="(deg/h)/g" min="-0.01" max="0.01" start="0.0"/>
+    <Float64 name="gyro.g_sensitivity.yy" valueReference="24" description="Gyro known g-sensitivity yy: axis y's rate error per specific force along y [rad/s/(m/s2)]" causality="parameter" variability="fixed" unit="rad/s/(m/s2)" displayUnit="(deg/h)/g" min="-0.01" max="0.01" start="0.0"/>
+    <Float64 name="gyro.g_sensitivity.yz" valueReference="25" description="Gyro known g-sensitivity yz: axis y's rate error per specific force along z [rad/s/(m/s2)]" causality="parameter" variability="fixed" unit="rad/s/(m/s2)" displayUnit="(deg/h)/g" min="-0.01" max="0.01" start="0.0"/>
+    <Float64 name="gyro.g_sensitivity.zx" valueReference="26" description="Gyro known g-sensitivity zx: axis z's rate error per specific force along x [rad/s/(m/s2)]" causality="parameter" variability="fixed" unit="rad/s/(m/s2)" displayUnit="(deg/h)/g" min="-0.01" max="0.01" start="0.0"/>
+    <Float64 name="gyro.g_sensitivity.zy" valueReference="27" description="Gyro known g-sensitivity zy: axis z's rate error per specific force along y [rad/s/(m/s2)]" causality="parameter" variability="fixed" unit="rad/s/(m/s2)" displayUnit="(deg/h)/g" min="-0.01" max="0.01" start="0.0"/>
+    <Float64 name="gyro.g_sensitivity.zz" valueReference="28" description="Gyro known g-sensitivity zz: axis z's rate error per specific force along z [rad/s/(m/s2)]" causality="parameter" variability="fixed" unit="rad/s/(m/s2)" displayUnit="(deg/h)/g" min="-0.01" max="0.01" start="0.0"/>
+    <Float64 name="gyro.g_sensitivity_sigma" valueReference="29" description="Gyro g-sensitivity 1-sigma, random constant per run and element [rad/s/(m/s2)]" causality="parameter" variability="fixed" unit="rad/s/(m/s2)" displayUnit="(deg/h)/g" min="0.0" max="0.01" start="0.0"/>
+    <Float64 name="accel.vrw" valueReference="30" description="Accelerometer velocity random walk, white noise density [m/s1.5]" causality="parameter" variability="fixed" unit="m/s1.5" displayUnit="m/s/h0.5" min="0.0" max="1.0" start="0.0011"/>
+    <Float64 name="accel.turn_on_bias_sigma" valueReference="31" description="Accelerometer turn-on bias 1-sigma, random constant per run [m/s2]" causality="parameter" variability="fixed" unit="m/s2" displayUnit="ug" min="0.0" max="10.0" start="0.0"/>
+    <Float64 name="accel.markov_bias_sigma" valueReference="32" description="Accelerometer Gauss-Markov bias steady-state 1-sigma [m/s2]" causality="parameter" variability="fixed" unit="m/s2" displayUnit="ug" min="0.0" max="10.0" start="0.0"/>
+    <Float64 name="accel.markov_bias_time" valueReference="33" description="Accelerometer Gauss-Markov bias correlation time, &gt; 0 [s]" causality="parameter" variability="fixed" unit="s" min="1.0" max="1000000000.0" start="100.0"/>
+    <Float64 name="accel.random_walk" valueReference="34" description="Accelerometer bias random walk density [m/s2.5]" causality="parameter" variability="fixed" unit="m/s2.5" displayUnit="ug/h0.5" min="0.0" max="0.1" start="0.0"/>
+    <Float64 name="accel.bias.x" valueReference="35" description="Accelerometer known constant bias, axis x (north) [m/s2]" causality="parameter" variability="fixed" unit="m/s2" displayUnit="ug" min="-10.0" max="10.0" start="0.0"/>
+    <Float64 name="accel.bias.y" valueReference="36" description="Accelerometer known constant bias, axis y (east) [m/s2]" causality="parameter" variability="fixed" unit="m/s2" displayUnit="ug" min="-10.0" max="10.0" start="0.0"/>
+    <Float64 name="accel.bias.z" valueReference="37" description="Accelerometer known constant bias, axis z (down) [m/s2]" causality="parameter" variability="fixed" unit="m/s2" displayUnit="ug" min="-10.0" max="10.0" start="0.0"/>
+    <Float64 name="accel.scale_factor.x" valueReference="38" description="Accelerometer known scale-factor error, axis x (north) [1]" causality="parameter" variability="fixed" unit="1" displayUnit="ppm" min="-0.1" max="0.1" start="0.0"/>
+    <Float64 name="accel.scale_factor.y" valueReference="39" description="Accelerometer known scale-factor error, axis y (east) [1]" causality="parameter" variability="fixed" unit="1" displayUnit="ppm" min="-0.1" max="0.1" start="0.0"/>
+    <Float64 name="accel.scale_factor.z" valueReference="40" description="Accelerometer known scale-factor error, axis z (down) [1]" causality="parameter" variability="fixed" unit="1" displayUnit="ppm" min="-0.1" max="0.1" start="0.0"/>
+    <Float64 name="accel.scale_factor_sigma" valueReference="41" description="Accelerometer scale-factor error 1-sigma, random constant per run and axis [1]" causality="parameter" variability="fixed" unit="1" displayUnit="ppm" min="0.0" max="0.1" start="0.0"/>
+    <Float64 name="accel.misalignment.xy" valueReference="42" description="Accelerometer known misalignment xy: axis x's sensitivity to input along y [rad]" causality="parameter" variability="fixed" unit="rad" displayUnit="mrad" min="-0.1" max="0.1" start="0.0"/>
+    <Float64 name="accel.misalignment.xz" valueReference="43" description="Accelerometer known misalignment xz: axis x's sensitivity to input along z [rad]" causality="parameter" variability="fixed" unit="rad" displayUnit="mrad" min="-0.1" max="0.1" start="0.0"/>
+    <Float64 name="accel.misalignment.yx" valueReference="44" description="Accelerometer known misalignment yx: axis y's sensitivity to input along x [rad]" causality="parameter" variability="fixed" unit="rad" displayUnit="mrad" min="-0.1" max="0.1" start="0.0"/>
+    <Float64 name="accel.misalignment.yz" valueReference="45" description="Accelerometer known misalignment yz: axis y's sensitivity to input along z [rad]" causality="parameter" variability="fixed" unit="rad" displayUnit="mrad" min="-0.1" max="0.1" start="0.0"/>
+    <Float64 name="accel.misalignment.zx" valueReference="46" description="Accelerometer known misalignment zx: axis z's sensitivity to input along x [rad]" causality="parameter" variability="fixed" unit="rad" displayUnit="mrad" min="-0.1" max="0.1" start="0.0"/>
+    <Float64 name="accel.misalignment.zy" valueReference="47" description="Accelerometer known misalignment zy: axis z's sensitivity to input along y [rad]" causality="parameter" variability="fixed" unit="rad" displayUnit="mrad" min="-0.1" max="0.1" start="0.0"/>
+    <Float64 name="accel.misalignment_sigma" valueReference="48" description="Accelerometer misalignment 1-sigma, random constant per run and element [rad]" causality="parameter" variability="fixed" unit="rad" displayUnit="mrad" min="0.0" max="0.1" start="0.0"/>
+    <Float64 name="init.attitude_error.north" valueReference="49" description="Initial attitude error phi, north [rad]" causality="parameter" variability="fixed" unit="rad" displayUnit="deg" min="-1.0" max="1.0" start="0.0"/>
+    <Float64 name="init.attitude_error.east" valueReference="50" description="Initial attitude error phi, east [rad]" causality="parameter" variability="fixed" unit="rad" displayUnit="deg" min="-1.0" max="1.0" start="0.0"/>
+    <Float64 name="init.attitude_error.down" valueReference="51" description="Initial attitude error phi, down [rad]" causality="parameter" variability="fixed" unit="rad" displayUnit="deg" min="-1.0" max="1.0" start="0.0"/>
+    <Float64 name="init.velocity_error.north" valueReference="52" description="Initial velocity error, north [m/s]" causality="parameter" variability="fixed" unit="m/s" min="-10000.0" max="10000.0" start="0.0"/>
+    <Float64 name="init.velocity_error.east" valueReference="53" description="Initial velocity error, east [m/s]" causality="parameter" variability="fixed" unit="m/s" min="-10000.0" max="10000.0" start="0.0"/>
+    <Float64 name="init.velocity_error.down" valueReference="54" description="Initial velocity error, down [m/s]" causality="parameter" variability="fixed" unit="m/s" min="-10000.0" max="10000.0" start="0.0"/>
+    <Float64 name="init.position_error.north" valueReference="55" description="Initial position error, north [m]" causality="parameter" variability="fixed" unit="m" min="-10000000.0" max="10000000.0" start="0.0"/>
+    <Float64 name="init.position_error.east" valueReference="56" description="Initial position error, east [m]" causality="parameter" variability="fixed" unit="m" min="-10000000.0" max="10000000.0" start="0.0"/>
+    <Float64 name="init.position_error.down" valueReference="57" description="Initial position error, down [m]" causality="parameter" variability="fixed" unit="m" min="-10000000.0" max="10000000.0" start="0.0"/>
+    <Float64 name="init.attitude_sigma.north" valueReference="58" description="Initial attitude uncertainty 1-sigma (alignment), north [rad]" causality="parameter" variability="fixed" unit="rad" displayUnit="deg" min="0.0" max="1.0" start="0.0"/>
+    <Float64 name="init.attitude_sigma.east" valueReference="59" description="Initial attitude uncertainty 1-sigma (alignment), east [rad]" causality="parameter" variability="fixed" unit="rad" displayUnit="deg" min="0.0" max="1.0" start="0.0"/>
+    <Float64 name="init.attitude_sigma.down" valueReference="60" description="Initial attitude uncertainty 1-sigma (alignment), down [rad]" causality="parameter" variability="fixed" unit="rad" displayUnit="deg" min="0.0" max="1.0" start="0.0"/>
+    <Float64 name="init.velocity_sigma.north" valueReference="61" description="Initial velocity uncertainty 1-sigma, north [m/s]" causality="parameter" variability="fixed" unit="m/s" min="0.0" max="10000.0" start="0.0"/>
+    <Float64 name="init.velocity_sigma.east" valueReference="62" description="Initial velocity uncertainty 1-sigma, east [m/s]" causality="parameter" variability="fixed" unit="m/s" min="0.0" max="10000.0" start="0.0"/>
+    <Float64 name="init.velocity_sigma.down" valueReference="63" description="Initial velocity uncertainty 1-sigma, down [m/s]" causality="parameter" variability="fixed" unit="m/s" min="0.0" max="10000.0" start="0.0"/>
+    <Float64 name="init.position_sigma.north" valueReference="64" description="Initial position uncertainty 1-sigma, north [m]" causality="parameter" variability="fixed" unit="m" min="0.0" max="10000000.0" start="0.0"/>
+    <Float64 name="init.position_sigma.east" valueReference="65" description="Initial position uncertainty 1-sigma, east [m]" causality="parameter" variability="fixed" unit="m" min="0.0" max="10000000.0" start="0.0"/>
+    <Float64 name="init.position_sigma.down" valueReference="66" description="Initial position uncertainty 1-sigma, down [m]" causality="parameter" variability="fixed" unit="m" min="0.0" max="10000000.0" start="0.0"/>
+    <Int32 name="earth.model" valueReference="67" description="Earth model: 0 = sphere (earth.radius, earth.g), 1 = WGS-84 (radii of curvature, Somigliana gravity); WGS-84 needs mode 2 or 3" causality="parameter" variability="fixed" min="0" max="1" start="0"/>
+    <Float64 name="earth.g" valueReference="68" description="Gravity magnitude, &gt; 0 [m/s2]" causality="parameter" variability="fixed" unit="m/s2" min="0.1" max="100.0" start="9.81"/>
+    <Float64 name="earth.radius" valueReference="69" description="Earth radius, &gt; 0 [m]" causality="parameter" variability="fixed" unit="m" displayUnit="km" min="100000.0" max="100000000.0" start="6371000.0"/>
+    <Float64 name="earth.rate" valueReference="70" description="Earth rotation rate [rad/s]" causality="parameter" variability="fixed" unit="rad/s" displayUnit="deg/h" min="0.0" max="0.001" start="7.292115e-05"/>
+    <Float64 name="latitude" valueReference="71" description="Latitude, |latitude| &lt; 90 deg in earth_rate mode; mode 3 reads truth.latitude [rad]" causality="parameter" variability="fixed" unit="rad" displayUnit="deg" min="-1.5707963267948966" max="1.5707963267948966" start="0.9599"/>
+    <Int32 name="vertical_channel" valueReference="72" description="Vertical channel: 0 = integrate (no gravity feedback), 1 = inertial (2g/R feedback, unstable), 2 = aided (vertical errors held at 0)" causality="parameter" variability="fixed" min="0" max="2" start="0"/>
+    <Int32 name="seed" valueReference="73" description="Key of the run's Philox4x64-10 random stream" causality="parameter" variability="fixed" min="0" max="2147483647" start="1"/>
+    <Boolean name="noise_enabled" valueReference="74" description="Draw the random error sources; false gives the deterministic response (sigma outputs unchanged)" causality="parameter" variability="fixed" start="true"/>
+    <Float64 name="gyro.bias_input.x" valueReference="75" description="Gyro error input: bias signal, held over each step, axis x (north) [rad/s]" causality="input" variability="continuous" unit="rad/s" displayUnit="deg/h" start="0.0"/>
+    <Float64 name="gyro.bias_input.y" valueReference="76" description="Gyro error input: bias signal, held over each step, axis y (east) [rad/s]" causality="input" variability="continuous" unit="rad/s" displayUnit="deg/h" start="0.0"/>
+    <Float64 name="gyro.bias_input.z" valueReference="77" description="Gyro error input: bias signal, held over each step, axis z (down) [rad/s]" causality="input" variability="continuous" unit="rad/s" displayUnit="deg/h" start="0.0"/>
+    <Float64 name="gyro.noise_input.x" valueReference="78" description="Gyro error input: noise signal, held over each step (sigma = density/sqrt(h)), axis x (north) [rad/s]" causality="input" variability="continuous" unit="rad/s" displayUnit="deg/h" start="0.0"/>
+    <Float64 name="gyro.noise_input.y" valueReference="79" description="Gyro error input: noise signal, held over each step (sigma = density/sqrt(h)), axis y (east) [rad/s]" causality="input" variability="continuous" unit="rad/s" displayUnit="deg/h" start="0.0"/>
+    <Float64 name="gyro.noise_input.z" valueReference="80" description="Gyro error input: noise signal, held over each step (sigma = density/sqrt(h)), axis z (down) [rad/s]" causality="input" variability="continuous" unit="rad/s" displayUnit="deg/h" start="0.0"/>
+    <Float64 name="accel.bias_input.x" valueReference="81" description="Accelerometer error input: bias signal, held over each step, axis x (north) [m/s2]" causality="input" variability="continuous" unit="m/s2" displayUnit="ug" start="0.0"/>
+    <Float64 name="accel.bias_input.y" valueReference="82" description="Accelerometer error input: bias signal, held over each step, axis y (east) [m/s2]" causality="input" variability="continuous" unit="m/s2" displayUnit="ug" start="0.0"/>
+    <Float64 name="accel.bias_input.z" valueReference="83" description="Accelerometer error input: bias signal, held over each step, axis z (down) [m/s2]" causality="input" variability="continuous" unit="m/s2" displayUnit="ug" start="0.0"/>
+    <Float64 name="accel.noise_input.x" valueReference="84" description="Accelerometer error input: noise signal, held over each step (sigma = density/sqrt(h)), axis x (north) [m/s2]" causality="input" variability="continuous" unit="m/s2" displayUnit="ug" start="0.0"/>
+    <Float64 name="accel.noise_input.y" valueReference="85" description="Accelerometer error input: noise signal, held over each step (sigma = density/sqrt(h)), axis y (east) [m/s2]" causality="input" variability="continuous" unit="m/s2" displayUnit="ug" start="0.0"/>
+    <Float64 name="accel.noise_input.z" valueReference="86" description="Accelerometer error input: noise signal, held over each step (sigma = density/sqrt(h)), axis z (down) [m/s2]" causality="input" variability="continuous" unit="m/s2" displayUnit="ug" start="0.0"/>
+    <Float64 name="truth.latitude" valueReference="87" description="True geodetic latitude, |latitude| &lt; 90 deg [rad] (mode 3; start: at rest, level, north-facing)" causality="input" variability="continuous" unit="rad" displayUnit="deg" min="-1.5707963267948966" max="1.5707963267948966" start="0.9599"/>
+    <Float64 name="truth.height" valueReference="88" description="True height above the ellipsoid (sphere) [m] (mode 3; start: at rest, level, north-facing)" causality="input" variability="continuous" unit="m" min="-20000.0" max="100000000.0" start="0.0"/>
+    <Float64 name="truth.velocity.north" valueReference="89" description="True velocity relative to the Earth, north [m/s] (mode 3; start: at rest, level, north-facing)" causality="input" variability="continuous" unit="m/s" min="-100000.0" max="100000.0" start="0.0"/>
+    <Float64 name="truth.velocity.east" valueReference="90" description="True velocity relative to the Earth, east [m/s] (mode 3; start: at rest, level, north-facing)" causality="input" variability="continuous" unit="m/s" min="-100000.0" max="100000.0" start="0.0"/>
+    <Float64 name="truth.velocity.down" valueReference="91" description="True velocity relative to the Earth, down [m/s] (mode 3; start: at rest, level, north-facing)" causality="input" variability="continuous" unit="m/s" min="-100000.0" max="100000.0" start="0.0"/>
+    <Float64 name="truth.attitude.roll" valueReference="92" description="True body-to-NED Euler angle (z-y-x), roll [rad] (mode 3; start: at rest, level, north-facing)" causality="input" variability="continuous" unit="rad" displayUnit="deg" min="-1000.0" max="1000.0" start="0.0"/>
+    <Float64 name="truth.attitude.pitch" valueReference="93" description="True body-to-NED Euler angle (z-y-x), pitch [rad] (mode 3; start: at rest, level, north-facing)" causality="input" variability="continuous" unit="rad" displayUnit="deg" min="-1.5707963267948966" max="1.5707963267948966" start="0.0"/>
+    <Float64 name="truth.attitude.heading" valueReference="94" description="True body-to-NED Euler angle (z-y-x), heading [rad] (mode 3; start: at rest, level, north-facing)" causality="input" variability="continuous" unit="rad" displayUnit="deg" min="-1000.0" max="1000.0" start="0.0"/>
+    <Float64 name="truth.specific_force.x" valueReference="95" description="True specific force, body axis x: what a perfect accelerometer reads [m/s2] (mode 3; start: at rest, level, north-facing)" causality="input" variability="continuous" unit="m/s2" min="-100000.0" max="100000.0" start="0.0"/>
+    <Float64 name="truth.specific_force.y" valueReference="96" description="True specific force, body axis y: what a perfect accelerometer reads [m/s2] (mode 3; start: at rest, level, north-facing)" causality="input" variability="continuous" unit="m/s2" min="-100000.0" max="100000.0" start="0.0"/>
+    <Float64 name="truth.specific_force.z" valueReference="97" description="True specific force, body axis z: what a perfect accelerometer reads [m/s2] (mode 3; start: at rest, level, north-facing)" causality="input" variability="continuous" unit="m/s2" min="-100000.0" max="100000.0" start="-9.81"/>
+    <Float64 name="truth.angular_rate.x" valueReference="98" description="True inertial angular rate, body axis x: what a perfect gyro reads [rad/s] (mode 3; start: at rest, level, north-facing)" causality="input" variability="continuous" unit="rad/s" displayUnit="deg/s" min="-1000.0" max="1000.0" start="4.182771036239196e-05"/>
+    <Float64 name="truth.angular_rate.y" valueReference="99" description="True inertial angular rate, body axis y: what a perfect gyro reads [rad/s] (mode 3; start: at rest, level, north-facing)" causality="input" variability="continuous" unit="rad/s" displayUnit="deg/s" min="-1000.0" max="1000.0" start="0.0"/>
+    <Float64 name="truth.angular_rate.z" valueReference="100" description="True inertial angular rate, body axis z: what a perfect gyro reads [rad/s] (mode 3; start: at rest, level, north-facing)" causality="input" variability="continuous" unit="rad/s" displayUnit="deg/s" min="-1000.0" max="1000.0" start="-5.973220875844411e-05"/>
+    <Float64 name="attitude_error.north" valueReference="101" description="Attitude error phi, north [rad]" causality="output" variability="continuous" unit="rad" displayUnit="deg"/>
+    <Float64 name="attitude_error.east" valueReference="102" description="Attitude error phi, east [rad]" causality="output" variability="continuous" unit="rad" displayUnit="deg"/>
+    <Float64 name="attitude_error.down" valueReference="103" description="Attitude error phi, down [rad]" causality="output" variability="continuous" unit="rad" displayUnit="deg"/>
+    <Float64 name="attitude_error.roll" valueReference="104" description="Roll error, computed minus true (= -phi north) [rad]" causality="output" variability="continuous" unit="rad" displayUnit="deg"/>
+    <Float64 name="attitude_error.pitch" valueReference="105" description="Pitch error, computed minus true (= -phi east) [rad]" causality="output" variability="continuous" unit="rad" displayUnit="deg"/>
+    <Float64 name="attitude_error.heading" valueReference="106" description="Heading error, computed minus true (= -phi down) [rad]" causality="output" variability="continuous" unit="rad" displayUnit="deg"/>
+    <Float64 name="velocity_error.north" valueReference="107" description="Velocity error, north [m/s]" causality="output" variability="continuous" unit="m/s"/>
+    <Float64 name="velocity_error.east" valueReference="108" description="Velocity error, east [m/s]" causality="output" variability="continuous" unit="m/s"/>
+    <Float64 name="velocity_error.down" valueReference="109" description="Velocity error, down [m/s]" causality="output" variability="continuous" unit="m/s"/>
+    <Float64 name="position_error.north" valueReference="110" description="Position error, north [m]" causality="output" variability="continuous" unit="m"/>
+    <Float64 name="position_error.east" valueReference="111" description="Position error, east [m]" causality="output" variability="continuous" unit="m"/>
+    <Float64 name="position_error.down" valueReference="112" description="Position error, down [m]" causality="output" variability="continuous" unit="m"/>
+    <Float64 name="gyro.total_error.x" valueReference="113" description="Gyro error now, axis x (north): bias, inputs and bias states, white noise excluded [rad/s]" causality="output" variability="continuous" unit="rad/s" displayUnit="deg/h"/>
+    <Float64 name="gyro.total_error.y" valueReference="114" description="Gyro error now, axis y (east): bias, inputs and bias states, white noise excluded [rad/s]" causality="output" variability="continuous" unit="rad/s" displayUnit="deg/h"/>
+    <Float64 name="gyro.total_error.z" valueReference="115" description="Gyro error now, axis z (down): bias, inputs and bias states, white noise excluded [rad/s]" causality="output" variability="continuous" unit="rad/s" displayUnit="deg/h"/>
+    <Float64 name="accel.total_error.x" valueReference="116" description="Accelerometer error now, axis x (north): bias, inputs and bias states, white noise excluded [m/s2]" causality="output" variability="continuous" unit="m/s2" displayUnit="ug"/>
+    <Float64 name="accel.total_error.y" valueReference="117" description="Accelerometer error now, axis y (east): bias, inputs and bias states, white noise excluded [m/s2]" causality="output" variability="continuous" unit="m/s2" displayUnit="ug"/>
+    <Float64 name="accel.total_error.z" valueReference="118" description="Accelerometer error now, axis z (down): bias, inputs and bias states, white noise excluded [m/s2]" causality="output" variability="continuous" unit="m/s2" displayUnit="ug"/>
+    <Float64 name="position_error.horizontal" valueReference="119" description="Horizontal position error sqrt(north^2 + east^2) [m]" causality="output" variability="continuous" unit="m"/>
+    <Float64 name="sigma.attitude.north" valueReference="120" description="Predicted 1-sigma of the attitude error, north [rad]" causality="output" variability="continuous" unit="rad" displayUnit="deg"/>
+    <Float64 name="sigma.attitude.east" valueReference="121" description="Predicted 1-sigma of the attitude error, east [rad]" causality="output" variability="continuous" unit="rad" displayUnit="deg"/>
+    <Float64 name="sigma.attitude.down" valueReference="122" description="Predicted 1-sigma of the attitude error, down [rad]" causality="output" variability="continuous" unit="rad" displayUnit="deg"/>
+    <Float64 name="sigma.velocity.north" valueReference="123" description="Predicted 1-sigma of the velocity error, north [m/s]" causality="output" variability="continuous" unit="m/s"/>
+    <Float64 name="sigma.velocity.east" valueReference="124" description="Predicted 1-sigma of the velocity error, east [m/s]" causality="output" variability="continuous" unit="m/s"/>
+    <Float64 name="sigma.velocity.down" valueReference="125" description="Predicted 1-sigma of the velocity error, down [m/s]" causality="output" variability="continuous" unit="m/s"/>
+    <Float64 name="sigma.position.north" valueReference="126" description="Predicted 1-sigma of the position error, north [m]" causality="output" variability="continuous" unit="m"/>
+    <Float64 name="sigma.position.east" valueReference="127" description="Predicted 1-sigma of the position error, east [m]" causality="output" variability="continuous" unit="m"/>
+    <Float64 name="sigma.position.down" valueReference="128" description="Predicted 1-sigma of the position error, down [m]" causality="output" variability="continuous" unit="m"/>
+    <Float64 name="sigma.position.horizontal" valueReference="129" description="Predicted horizontal position error DRMS, sqrt(sigma north^2 + sigma east^2): the RMS of position_error.horizontal [m]" causality="output" variability="continuous" unit="m"/>
   </ModelVariables>
   <ModelStructure>
-    <Output valueReference="45" dependencies=""/>
-    <Output valueReference="46" dependencies=""/>
-    <Output valueReference="47" dependencies=""/>
-    <Output valueReference="48" dependencies=""/>
-    <Output valueReference="49" dependencies=""/>
-    <Output valueReference="50" dependencies=""/>
-    <Output valueReference="51" dependencies=""/>
-    <Output valueReference="52" dependencies=""/>
-    <Output valueReference="53" dependencies=""/>
-    <Output valueReference="54" dependencies=""/>
-    <Output valueReference="55" dependencies=""/>
-    <Output valueReference="56" dependencies=""/>
-    <Output valueReference="57" dependencies=""/>
-    <Output valueReference="58" dependencies=""/>
-    <Output valueReference="59" dependencies=""/>
-    <Output valueReference="60" dependencies=""/>
-    <Output valueReference="61" dependencies=""/>
-    <Output valueReference="62" dependencies=""/>
-    <Output valueReference="63" dependencies=""/>
-    <Output valueReference="64" dependencies=""/>
-    <Output valueReference="65" dependencies=""/>
-    <Output valueReference="66" dependencies=""/>
-    <Output valueReference="67" dependencies=""/>
-    <Output valueReference="68" dependencies=""/>
-    <Output valueReference="69" dependencies=""/>
-    <Output valueReference="70" dependencies=""/>
-    <Output valueReference="71" dependencies=""/>
-    <Output valueReference="72" dependencies=""/>
-    <Output valueReference="73" dependencies=""/>
-    <InitialUnknown valueReference="45" dependencies="17"/>
-    <InitialUnknown valueReference="46" dependencies="18"/>
-    <InitialUnknown valueReference="47" dependencies="19"/>
-    <InitialUnknown valueReference="48" dependencies="17"/>
-    <InitialUnknown valueReference="49" dependencies="18"/>
-    <InitialUnknown valueReference="50" dependencies="19"/>
-    <InitialUnknown valueReference="51" dependencies="20"/>
-    <InitialUnknown valueReference="52" dependencies="21"/>
-    <InitialUnknown valueReference="53" dependencies="22 30"/>
-    <InitialUnknown valueReference="54" dependencies="23"/>
-    <InitialUnknown valueReference="55" dependencies="24"/>
-    <InitialUnknown valueReference="56" dependencies="25 30"/>
-    <InitialUnknown valueReference="57" dependencies="2 3 6 10 31 32 33 36"/>
-    <InitialUnknown valueReference="58" dependencies="2 3 7 10 31 32 34 37"/>
-    <InitialUnknown valueReference="59" dependencies="2 3 8 10 31 32 35 38"/>
-    <InitialUnknown valueReference="60" dependencies="2 3 10 11 14 31 32 39 42"/>
-    <InitialUnknown valueReference="61" dependencies="2 3 10 11 15 31 32 40 43"/>
-    <InitialUnknown valueReference="62" dependencies="2 3 10 11 16 31 32 41 44"/>
-    <InitialUnknown valueReference="63" dependencies="23 24"/>
-    <InitialUnknown valueReference="64" dependencies=""/>
-    <InitialUnknown valueReference="65" dependencies=""/>
-    <InitialUnknown valueReference="66" dependencies=""/>
-    <InitialUnknown valueReference="67" dependencies=""/>
-    <InitialUnknown valueReference="68" dependencies=""/>
-    <InitialUnknown valueReference="69" dependencies=""/>
-    <InitialUnknown valueReference="70" dependencies=""/>
-    <InitialUnknown valueReference="71" dependencies=""/>
-    <InitialUnknown valueReference="72" dependencies=""/>
-    <InitialUnknown valueReference="73" dependencies=""/>
+    <Output valueReference="101" dependencies=""/>
+    <Output valueReference="102" dependencies=""/>
+    <Output valueReference="103" dependencies=""/>
+    <Output valueReference="104" dependencies=""/>
+    <Output valueReference="105" dependencies=""/>
+    <Output valueReference="106" dependencies=""/>
+    <Output valueReference="107" dependencies=""/>
+    <Output valueReference="108" dependencies=""/>
+    <Output valueReference="109" dependencies=""/>
+    <Output valueReference="110" dependencies=""/>
+    <Output valueReference="111" dependencies=""/>
+    <Output valueReference="112" dependencies=""/>
+    <Output valueReference="113" dependencies=""/>
+    <Output valueReference="114" dependencies=""/>
+    <Output valueReference="115" dependencies=""/>
+    <Output valueReference="116" dependencies=""/>
+    <Output valueReference="117" dependencies=""/>
+    <Output valueReference="118" dependencies=""/>
+    <Output valueReference="119" dependencies=""/>
+    <Output valueReference="120" dependencies=""/>
+    <Output valueReference="121" dependencies=""/>
+    <Output valueReference="122" dependencies=""/>
+    <Output valueReference="123" dependencies=""/>
+    <Output valueReference="124" dependencies=""/>
+    <Output valueReference="125" dependencies=""/>
+    <Output valueReference="126" dependencies=""/>
+    <Output valueReference="127" dependencies=""/>
+    <Output valueReference="128" dependencies=""/>
+    <Output valueReference="129" dependencies=""/>
+    <InitialUnknown valueReference="101" dependencies="49"/>
+    <InitialUnknown valueReference="102" dependencies="50"/>
+    <InitialUnknown valueReference="103" dependencies="51"/>
+    <InitialUnknown valueReference="104" dependencies="49"/>
+    <InitialUnknown valueReference="105" dependencies="50"/>
+    <InitialUnknown valueReference="106" dependencies="51"/>
+    <InitialUnknown valueReference="107" dependencies="52"/>
+    <InitialUnknown valueReference="108" dependencies="53"/>
+    <InitialUnknown valueReference="109" dependencies="54 72"/>
+    <InitialUnknown valueReference="110" dependencies="55"/>
+    <InitialUnknown valueReference="111" dependencies="56"/>
+    <InitialUnknown valueReference="112" dependencies="57 72"/>
+    <InitialUnknown valueReference="113" dependencies="2 3 6 31 73 74 75 78"/>
+    <InitialUnknown valueReference="114" dependencies="2 3 7 31 73 74 76 79"/>
+    <InitialUnknown valueReference="115" dependencies="2 3 8 31 73 74 77 80"/>
+    <InitialUnknown valueReference="116" dependencies="2 3 31 32 35 73 74 81 84"/>
+    <InitialUnknown valueReference="117" dependencies="2 3 31 32 36 73 74 82 85"/>
+    <InitialUnknown valueReference="118" dependencies="2 3 31 32 37 73 74 83 86"/>
+    <InitialUnknown valueReference="119" dependencies="55 56"/>
+    <InitialUnknown valueReference="120" dependencies=""/>
+    <InitialUnknown valueReference="121" dependencies=""/>
+    <InitialUnknown valueReference="122" dependencies=""/>
+    <InitialUnknown valueReference="123" dependencies=""/>
+    <InitialUnknown valueReference="124" dependencies=""/>
+    <InitialUnknown valueReference="125" dependencies=""/>
+    <InitialUnknown valueReference="126" dependencies=""/>
+    <InitialUnknown valueReference="127" dependencies=""/>
+    <InitialUnknown valueReference="128" dependencies=""/>
+    <InitialUnknown valueReference="129" dependencies=""/>
   </ModelStructure>
 </fmiModelDescription>

@@ -68,7 +68,13 @@ int sins_stepper_init(SinsStepper *s, const SinsParams *p)
     int rows[SINS_N_ERROR], m = 0, i;
     memset(s, 0, sizeof *s);
     s->params = *p;
-    sins_build_system(p, &s->sys);
+    for (i = 0; i < SINS_N_INPUT_VARS; ++i) {
+        if (sins_input_truth_index[i] >= 0) {
+            s->truth[sins_input_truth_index[i]] = sins_input_start[i];
+        }
+    }
+    sins_build_system(p, s->truth, &s->sys);
+    memcpy(s->ops_truth, s->sys.truth, sizeof s->ops_truth);
     for (i = 0; i < SINS_N_ERROR; ++i) {
         if (s->sys.error_index[i] >= 0) {
             s->sigma_output[m] = SINS_OUT_SIGMA + i;
@@ -123,11 +129,17 @@ void sins_stepper_reset(SinsStepper *s)
     memcpy(z, sys->initial_mean, (size_t)n * sizeof *z);
     sins_normals_init(&s->normals, (uint64_t)s->params.seed);
     if (s->params.noise_enabled) {
-        for (i = 0; i < n; ++i) {
-            if (sys->initial_sigma[i] > 0.0) {
-                double draw;
-                sins_normals_take(&s->normals, &draw, 1);
-                z[i] += sys->initial_sigma[i] * draw;
+        /* draw order (model.initial_draw_order): the sensor states with a sigma, in state
+         * order, then the navigation errors with one (DESIGN 3.5, 6.2) */
+        int pass;
+        for (pass = 0; pass < 2; ++pass) {
+            const int first = pass == 0 ? sys->n_error : 0, end = pass == 0 ? n : sys->n_error;
+            for (i = first; i < end; ++i) {
+                if (sys->initial_sigma[i] > 0.0) {
+                    double draw;
+                    sins_normals_take(&s->normals, &draw, 1);
+                    z[i] += sys->initial_sigma[i] * draw;
+                }
             }
         }
     }
@@ -140,9 +152,9 @@ void sins_stepper_set_external(SinsStepper *s, const double external[SINS_N_INPU
     int k;
     double copy[SINS_N_INPUTS];
     memcpy(copy, external, sizeof copy); /* external may alias s->external */
-    for (k = 0; k < 3; ++k) {
-        s->u[k] = s->params.gyro.bias[k] + copy[k];
-        s->u[3 + k] = s->params.accel.bias[k] + copy[3 + k];
+    for (k = 0; k < 3; ++k) { /* stepper._write_u's order */
+        s->u[k] = s->params.gyro.bias[k] + s->sys.known_motion[k] + copy[k];
+        s->u[3 + k] = s->params.accel.bias[k] + s->sys.known_motion[3 + k] + copy[3 + k];
     }
     memcpy(s->external, copy, sizeof copy);
     memcpy(s->v[0] + s->sys.n, s->u, sizeof s->u);
@@ -159,12 +171,54 @@ void sins_stepper_set_states(SinsStepper *s, const double *z)
     memcpy(s->v[s->current], z, (size_t)s->sys.n * sizeof *z);
 }
 
-/* The cached discretisation for h, computed on first use (least recently used evicted). */
+int sins_same_truth(const double *a, const double *b)
+{
+    int i;
+    for (i = 0; i < SINS_N_TRUTH; ++i) {
+        if (a[i] != b[i]) {
+            return 0;
+        }
+    }
+    return 1;
+}
+
+void sins_stepper_set_truth(SinsStepper *s, const double truth[SINS_N_TRUTH])
+{
+    if (sins_same_truth(truth, s->truth)) {
+        return;
+    }
+    memmove(s->truth, truth, sizeof s->truth);
+    if (s->params.mode != SINS_MOVING) {
+        return;
+    }
+    /* rebuilding costs O(n^2), far less than a discretisation, which the cache keeps */
+    sins_build_system(&s->params, s->truth, &s->sys);
+    sins_stepper_set_external(s, s->external); /* u holds the known motion errors */
+}
+
+/* The covariance's block operators are at ops_truth; make them those of truth (dropping
+ * them if it differs). */
+static void covariance_truth(SinsStepper *s, const double *truth)
+{
+    if (!sins_same_truth(truth, s->ops_truth)) {
+        sins_covariance_forget_operators(&s->covariance);
+        memmove(s->ops_truth, truth, sizeof s->ops_truth);
+    }
+}
+
+void sins_stepper_set_ops_truth(SinsStepper *s, const double last[SINS_N_TRUTH])
+{
+    covariance_truth(s, last);
+}
+
+/* The cached discretisation for h at the model's truth, computed on first use (least
+ * recently used evicted). */
 const SinsDiscretisation *sins_stepper_discretisation(SinsStepper *s, double h)
 {
     int i, slot = 0;
     for (i = 0; i < SINS_CACHE_SIZE; ++i) {
-        if (s->cache_used[i] != 0 && s->cache[i].step == h) {
+        if (s->cache_used[i] != 0 && s->cache[i].step == h &&
+            sins_same_truth(s->cache_truth[i], s->sys.truth)) {
             s->cache_used[i] = ++s->cache_clock;
             return &s->cache[i];
         }
@@ -177,6 +231,7 @@ const SinsDiscretisation *sins_stepper_discretisation(SinsStepper *s, double h)
         return NULL;
     }
     ++s->cache_misses;
+    memcpy(s->cache_truth[slot], s->sys.truth, sizeof s->cache_truth[slot]);
     s->cache_used[slot] = ++s->cache_clock;
     return &s->cache[slot];
 }
@@ -204,7 +259,13 @@ int sins_stepper_step(SinsStepper *s, double h)
         next[i] = sum;
     }
     s->current = 1 - s->current;
-    sins_covariance_step(&s->covariance, d);
+    if (sins_same_truth(s->sys.truth, s->ops_truth)) {
+        sins_covariance_step(&s->covariance, d);
+    } else {
+        /* a step at a truth other than the last step's: plain (no block spans truths) */
+        sins_covariance_plain_step(&s->covariance, d);
+        covariance_truth(s, s->sys.truth);
+    }
     s->time += h;
     ++s->steps;
     return 0;
@@ -224,17 +285,23 @@ void sins_stepper_outputs(const SinsStepper *s, double out[SINS_N_OUTPUTS])
         const int vel = sys->error_index[SINS_V_N + k];
         const int pos = sys->error_index[SINS_P_N + k];
         out[SINS_OUT_ATT_N + k] = att >= 0 ? z[att] : 0.0;
-        out[SINS_OUT_ROLL + k] = att >= 0 ? -z[att] : 0.0; /* roll/pitch/heading = -phi */
         out[SINS_OUT_VEL_N + k] = vel >= 0 ? z[vel] : 0.0;
         out[SINS_OUT_POS_N + k] = pos >= 0 ? z[pos] : 0.0;
     }
-    /* total sensor error: bias states (state order), then held inputs; white noise excluded */
-    for (k = 0; k < SINS_N_INPUTS; ++k) {
-        total[k] = 0.0;
+    /* Euler-angle errors at the true attitude (-phi level and north-facing, modes 1, 2);
+     * the attitude errors are never dropped */
+    for (k = 0; k < 3; ++k) {
+        const double *row = sys->euler + 3 * k;
+        out[SINS_OUT_ROLL + k] = row[0] * z[0] + row[1] * z[1] + row[2] * z[2];
     }
-    for (j = 0; j < sys->n_bias; ++j) {
-        const SinsBiasState *b = &sys->bias[j];
-        total[3 * b->sensor + b->axis] += z[sys->n_error + j];
+    /* total sensor error: error_gain z over the sensor states (state order), then the held
+     * inputs; white noise excluded */
+    for (k = 0; k < SINS_N_INPUTS; ++k) {
+        const double *gain = sys->error_gain + k * sys->n;
+        total[k] = 0.0;
+        for (j = sys->n_error; j < sys->n; ++j) {
+            total[k] += gain[j] * z[j];
+        }
     }
     for (k = 0; k < SINS_N_INPUTS; ++k) {
         out[SINS_OUT_GYRO_X + k] = total[k] + s->u[k];

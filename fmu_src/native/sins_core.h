@@ -10,6 +10,13 @@
  *  2. per step: n normals, one per state of z in state order (see sins_model.h), including
  *     states whose row of S is zero.
  * With noise_enabled = 0 nothing is drawn: z follows its mean; P is propagated as always.
+ * Mode 3 (moving): the model is built at the truth set by sins_stepper_set_truth and held
+ * over each step (zero-order hold); a changed truth rebuilds the system, and the
+ * discretisation cache is keyed on (step size, truth), so a repeated truth reuses its
+ * discretisation and a new one is discretised exactly as any step. The covariance takes
+ * a plain step whenever the truth differs from the last step's (its block operators are
+ * then dropped): blocks run only while both the step size and the truth repeat, as
+ * stepper.py keys them on (h, truth).
  * Phi, Gamma, Qd, S are computed once per distinct step size (LRU cache), for the step size
  * rounded as discretize.canonical_step rounds it: a master's communication points jitter in
  * the last bits (FMPy's h = (k+1)*0.01 - k*0.01), and one nominal step must get one
@@ -56,11 +63,16 @@ typedef struct {
     SinsCovariance covariance; /* P */
     int sigma_output[SINS_N_ERROR]; /* output index of each covariance row */
     double external[SINS_N_INPUTS]; /* external gyro x y z [rad/s], accel x y z [m/s^2] */
-    double u[SINS_N_INPUTS];        /* known bias + external, held over the step */
+    double u[SINS_N_INPUTS];        /* known bias + known motion + external, held */
+    double truth[SINS_N_TRUTH];     /* the truth set (mode 3; the inputs' in every mode) */
+    /* the model truth (sys.truth) of the last step, at which the covariance's block
+     * operators are (the model's first truth before any step) */
+    double ops_truth[SINS_N_TRUTH];
     double time;                    /* [s] since the start of the run */
     uint64_t steps;
     SinsNormalStream normals;
     SinsDiscretisation cache[SINS_CACHE_SIZE];
+    double cache_truth[SINS_CACHE_SIZE][SINS_N_TRUTH]; /* the model truth of each slot */
     uint64_t cache_used[SINS_CACHE_SIZE]; /* LRU stamp; 0 = empty slot */
     uint64_t cache_clock;
     uint64_t cache_misses; /* discretisations computed (for tests of the cache) */
@@ -95,6 +107,18 @@ void sins_stepper_reset(SinsStepper *s);
 /* External sensor errors (bias input + noise input): gyro x y z [rad/s], accel x y z
  * [m/s^2]; the caller checks they are finite. */
 void sins_stepper_set_external(SinsStepper *s, const double external[SINS_N_INPUTS]);
+
+/* Mode 3: hold truth (SINS_N_TRUTH values, checked by the caller with sins_check_truth)
+ * over the next steps; the system is rebuilt when it differs from the current one. In
+ * modes 1 and 2 it is only remembered (the model stays at the parked truth). */
+void sins_stepper_set_truth(SinsStepper *s, const double truth[SINS_N_TRUTH]);
+
+/* 1 if a and b (SINS_N_TRUTH values) are equal element by element (as Python tuples). */
+int sins_same_truth(const double *a, const double *b);
+
+/* After a restore: the last step was taken at the model truth last (its block operators,
+ * if any, are dropped when the ones kept are at another truth). */
+void sins_stepper_set_ops_truth(SinsStepper *s, const double last[SINS_N_TRUTH]);
 
 /* Advance by h [s] (finite, > 0; the caller checks). Returns 0, or -1 if the
  * discretisation failed (state unchanged). */

@@ -442,6 +442,18 @@ void sins_covariance_matrix(SinsCovariance *c, double *out)
     current_matrix(c, out);
 }
 
+/* One ordinary step P = Phi P Phi^T + Qd from the current P; no block runs after it. */
+static void plain_step(SinsCovariance *c, const SinsDiscretisation *d)
+{
+    double *current = c->work[5];
+    current_matrix(c, current);
+    pattern_of(c->n, d->phi, &c->pattern);
+    sandwich(c->n, d->phi, &c->pattern, current, d->qd, c->base, c->work);
+    c->block_slot = -1;
+    c->offset = 0;
+    refresh_base_sigma(c);
+}
+
 void sins_covariance_step(SinsCovariance *c, const SinsDiscretisation *d)
 {
     const double h = d->step;
@@ -458,15 +470,24 @@ void sins_covariance_step(SinsCovariance *c, const SinsDiscretisation *d)
         }
         start_block(c, operators(c, d), 1);
     } else {
-        double *current = c->work[5];
-        current_matrix(c, current);
-        pattern_of(c->n, d->phi, &c->pattern);
-        sandwich(c->n, d->phi, &c->pattern, current, d->qd, c->base, c->work);
-        c->block_slot = -1;
-        c->offset = 0;
-        refresh_base_sigma(c);
+        plain_step(c, d);
     }
     c->last_step = h;
+}
+
+void sins_covariance_plain_step(SinsCovariance *c, const SinsDiscretisation *d)
+{
+    plain_step(c, d);
+    c->last_step = d->step;
+}
+
+void sins_covariance_forget_operators(SinsCovariance *c)
+{
+    int slot;
+    for (slot = 0; slot < SINS_BLOCK_CACHE; ++slot) {
+        c->ops[slot].step = 0.0;
+    }
+    c->next_slot = 0;
 }
 
 double sins_covariance_block_step(const SinsCovariance *c)

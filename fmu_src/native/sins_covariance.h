@@ -93,6 +93,14 @@ void sins_covariance_reset_diagonal(SinsCovariance *c, const double *sigma);
 /* Advance by one step of d->step with d's Phi and Qd. */
 void sins_covariance_step(SinsCovariance *c, const SinsDiscretisation *d);
 
+/* One ordinary step of d (no block runs after it, and the next step starts none unless
+ * it repeats d->step): a step at a truth other than the last step's (mode 3). */
+void sins_covariance_plain_step(SinsCovariance *c, const SinsDiscretisation *d);
+
+/* Drop every block operator kept (they belong to another truth); no block may be
+ * running (call it after sins_covariance_plain_step or a restart). */
+void sins_covariance_forget_operators(SinsCovariance *c);
+
 /* The 1-sigma of row rows[r] now (r < m). */
 double sins_covariance_sigma(const SinsCovariance *c, int r);
 

@@ -13,7 +13,7 @@ static const char *const PHASE_NAMES[] = {"", "the instantiated state", "initial
 void sins_instance_init(SinsInstance *inst)
 {
     sins_params_default(&inst->model.params);
-    memset(inst->model.inputs, 0, sizeof inst->model.inputs);
+    memcpy(inst->model.inputs, sins_input_start, sizeof inst->model.inputs);
     inst->model.has_run = 0;
     inst->model.phase = SINS_PHASE_INSTANTIATED;
     inst->init_error[0] = '\0';
@@ -103,7 +103,20 @@ static void external_inputs(const SinsInstance *inst, double ext[SINS_N_INPUTS])
         ext[k] = -0.0;
     }
     for (k = 0; k < SINS_N_INPUT_VARS; ++k) {
-        ext[sins_input_target[k]] += inst->model.inputs[k];
+        if (sins_input_target[k] >= 0) {
+            ext[sins_input_target[k]] += inst->model.inputs[k];
+        }
+    }
+}
+
+/* The truth vector from the truth inputs (variables.truth_of). */
+static void truth_inputs(const SinsInstance *inst, double truth[SINS_N_TRUTH])
+{
+    int k;
+    for (k = 0; k < SINS_N_INPUT_VARS; ++k) {
+        if (sins_input_truth_index[k] >= 0) {
+            truth[sins_input_truth_index[k]] = inst->model.inputs[k];
+        }
     }
 }
 
@@ -111,6 +124,7 @@ static void external_inputs(const SinsInstance *inst, double ext[SINS_N_INPUTS])
 static int rejection(const SinsInstance *inst, char *why, size_t size)
 {
     char text[400];
+    double truth[SINS_N_TRUTH];
     int k;
     if (sins_params_validate(&inst->model.params, text, sizeof text) != 0) {
         snprintf(why, size, "invalid parameter: %s", text);
@@ -119,6 +133,11 @@ static int rejection(const SinsInstance *inst, char *why, size_t size)
     k = bad_input(inst);
     if (k >= 0) {
         input_message(inst, k, text, sizeof text);
+        snprintf(why, size, "invalid parameter: %s", text);
+        return -1;
+    }
+    truth_inputs(inst, truth);
+    if (sins_check_truth(truth, text, sizeof text) != 0) {
         snprintf(why, size, "invalid parameter: %s", text);
         return -1;
     }
@@ -138,10 +157,12 @@ static void keep_origin(SinsInstance *inst)
 /* A run at t = 0 for the values set so far: 0, or -1 out of memory. */
 static int start_run(SinsInstance *inst)
 {
-    double ext[SINS_N_INPUTS];
+    double ext[SINS_N_INPUTS], truth[SINS_N_TRUTH];
     if (sins_stepper_init(&inst->model.run, &inst->model.params) != 0) {
         return -1;
     }
+    truth_inputs(inst, truth);
+    sins_stepper_set_truth(&inst->model.run, truth);
     external_inputs(inst, ext);
     sins_stepper_set_external(&inst->model.run, ext);
     sins_stepper_outputs(&inst->model.run, inst->outputs);
@@ -331,6 +352,8 @@ typedef struct {
     int offset;
     double last_step;
     double block_step;
+    double truth[SINS_N_TRUTH];
+    double ops_truth[SINS_N_TRUTH];
 } StepUndo;
 
 static void remember(const SinsStepper *run, StepUndo *undo)
@@ -343,6 +366,8 @@ static void remember(const SinsStepper *run, StepUndo *undo)
     undo->offset = run->covariance.offset;
     undo->last_step = run->covariance.last_step;
     undo->block_step = sins_covariance_block_step(&run->covariance);
+    memcpy(undo->truth, run->truth, sizeof undo->truth);
+    memcpy(undo->ops_truth, run->ops_truth, sizeof undo->ops_truth);
 }
 
 /* Back to the run before the step: z is still in the other work vector, the covariance is
@@ -352,6 +377,9 @@ static int undo_step(SinsInstance *inst, const StepUndo *undo)
 {
     SinsStepper *run = &inst->model.run;
     const SinsDiscretisation *block = NULL;
+    /* the model and the block operators back at the truth before the step */
+    sins_stepper_set_truth(run, undo->truth);
+    sins_stepper_set_ops_truth(run, undo->ops_truth);
     if (undo->offset > 0 &&
         (block = sins_stepper_discretisation(run, undo->block_step)) == NULL) {
         return -1;
@@ -405,7 +433,7 @@ static const char *not_finite(const SinsStepper *run, const double out[SINS_N_OU
 int sins_instance_do_step(SinsInstance *inst, double t, double h)
 {
     char why[400], text[40];
-    double ext[SINS_N_INPUTS], out[SINS_N_OUTPUTS];
+    double ext[SINS_N_INPUTS], out[SINS_N_OUTPUTS], truth[SINS_N_TRUTH];
     SinsStepper *run = &inst->model.run;
     StepUndo undo;
     const char *bad;
@@ -430,10 +458,16 @@ int sins_instance_do_step(SinsInstance *inst, double t, double h)
                  "communication step size %s s is lost in the rounding of the model time", text);
         return step_failed(inst, t, why);
     }
+    truth_inputs(inst, truth);
+    if (sins_check_truth(truth, why, sizeof why) != 0) {
+        return step_failed(inst, t, why);
+    }
     remember(run, &undo);
+    sins_stepper_set_truth(run, truth);
     external_inputs(inst, ext);
     sins_stepper_set_external(run, ext);
     if (sins_stepper_step(run, h) != 0) {
+        sins_stepper_set_truth(run, undo.truth);
         sins_stepper_set_external(run, undo.external);
         return step_failed(inst, t, "the discretisation failed (out of memory)");
     }

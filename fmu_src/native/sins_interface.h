@@ -14,15 +14,25 @@ typedef struct {
     double markov_bias_time; /* gyro.markov_bias_time [s], accel.markov_bias_time [s] */
     double random_walk; /* gyro.rate_random_walk [rad/s1.5], accel.random_walk [m/s2.5] */
     double bias[3];
+    double scale_factor[3];
+    double scale_factor_sigma; /* gyro.scale_factor_sigma [1], accel.scale_factor_sigma [1] */
+    double misalignment[6];
+    double misalignment_sigma; /* gyro.misalignment_sigma [rad], accel.misalignment_sigma [rad] */
+    double g_sensitivity[9];
+    double g_sensitivity_sigma; /* gyro.g_sensitivity_sigma [rad/s/(m/s2)] */
 } SinsSensorParams;
 
 typedef struct {
     double attitude_error[3];
     double velocity_error[3];
     double position_error[3];
+    double attitude_sigma[3];
+    double velocity_sigma[3];
+    double position_sigma[3];
 } SinsInitialErrors;
 
 typedef struct {
+    int model;
     double g;
     double radius;
     double rate;
@@ -51,81 +61,137 @@ typedef struct {
 #define SINS_VR_GYRO_BIAS_X 6
 #define SINS_VR_GYRO_BIAS_Y 7
 #define SINS_VR_GYRO_BIAS_Z 8
-#define SINS_VR_ACCEL_VRW 9
-#define SINS_VR_ACCEL_TURN_ON_BIAS_SIGMA 10
-#define SINS_VR_ACCEL_MARKOV_BIAS_SIGMA 11
-#define SINS_VR_ACCEL_MARKOV_BIAS_TIME 12
-#define SINS_VR_ACCEL_RANDOM_WALK 13
-#define SINS_VR_ACCEL_BIAS_X 14
-#define SINS_VR_ACCEL_BIAS_Y 15
-#define SINS_VR_ACCEL_BIAS_Z 16
-#define SINS_VR_INIT_ATTITUDE_ERROR_NORTH 17
-#define SINS_VR_INIT_ATTITUDE_ERROR_EAST 18
-#define SINS_VR_INIT_ATTITUDE_ERROR_DOWN 19
-#define SINS_VR_INIT_VELOCITY_ERROR_NORTH 20
-#define SINS_VR_INIT_VELOCITY_ERROR_EAST 21
-#define SINS_VR_INIT_VELOCITY_ERROR_DOWN 22
-#define SINS_VR_INIT_POSITION_ERROR_NORTH 23
-#define SINS_VR_INIT_POSITION_ERROR_EAST 24
-#define SINS_VR_INIT_POSITION_ERROR_DOWN 25
-#define SINS_VR_EARTH_G 26
-#define SINS_VR_EARTH_RADIUS 27
-#define SINS_VR_EARTH_RATE 28
-#define SINS_VR_LATITUDE 29
-#define SINS_VR_VERTICAL_CHANNEL 30
-#define SINS_VR_SEED 31
-#define SINS_VR_NOISE_ENABLED 32
-#define SINS_VR_GYRO_BIAS_INPUT_X 33
-#define SINS_VR_GYRO_BIAS_INPUT_Y 34
-#define SINS_VR_GYRO_BIAS_INPUT_Z 35
-#define SINS_VR_GYRO_NOISE_INPUT_X 36
-#define SINS_VR_GYRO_NOISE_INPUT_Y 37
-#define SINS_VR_GYRO_NOISE_INPUT_Z 38
-#define SINS_VR_ACCEL_BIAS_INPUT_X 39
-#define SINS_VR_ACCEL_BIAS_INPUT_Y 40
-#define SINS_VR_ACCEL_BIAS_INPUT_Z 41
-#define SINS_VR_ACCEL_NOISE_INPUT_X 42
-#define SINS_VR_ACCEL_NOISE_INPUT_Y 43
-#define SINS_VR_ACCEL_NOISE_INPUT_Z 44
-#define SINS_VR_ATTITUDE_ERROR_NORTH 45
-#define SINS_VR_ATTITUDE_ERROR_EAST 46
-#define SINS_VR_ATTITUDE_ERROR_DOWN 47
-#define SINS_VR_ATTITUDE_ERROR_ROLL 48
-#define SINS_VR_ATTITUDE_ERROR_PITCH 49
-#define SINS_VR_ATTITUDE_ERROR_HEADING 50
-#define SINS_VR_VELOCITY_ERROR_NORTH 51
-#define SINS_VR_VELOCITY_ERROR_EAST 52
-#define SINS_VR_VELOCITY_ERROR_DOWN 53
-#define SINS_VR_POSITION_ERROR_NORTH 54
-#define SINS_VR_POSITION_ERROR_EAST 55
-#define SINS_VR_POSITION_ERROR_DOWN 56
-#define SINS_VR_GYRO_TOTAL_ERROR_X 57
-#define SINS_VR_GYRO_TOTAL_ERROR_Y 58
-#define SINS_VR_GYRO_TOTAL_ERROR_Z 59
-#define SINS_VR_ACCEL_TOTAL_ERROR_X 60
-#define SINS_VR_ACCEL_TOTAL_ERROR_Y 61
-#define SINS_VR_ACCEL_TOTAL_ERROR_Z 62
-#define SINS_VR_POSITION_ERROR_HORIZONTAL 63
-#define SINS_VR_SIGMA_ATTITUDE_NORTH 64
-#define SINS_VR_SIGMA_ATTITUDE_EAST 65
-#define SINS_VR_SIGMA_ATTITUDE_DOWN 66
-#define SINS_VR_SIGMA_VELOCITY_NORTH 67
-#define SINS_VR_SIGMA_VELOCITY_EAST 68
-#define SINS_VR_SIGMA_VELOCITY_DOWN 69
-#define SINS_VR_SIGMA_POSITION_NORTH 70
-#define SINS_VR_SIGMA_POSITION_EAST 71
-#define SINS_VR_SIGMA_POSITION_DOWN 72
-#define SINS_VR_SIGMA_POSITION_HORIZONTAL 73
+#define SINS_VR_GYRO_SCALE_FACTOR_X 9
+#define SINS_VR_GYRO_SCALE_FACTOR_Y 10
+#define SINS_VR_GYRO_SCALE_FACTOR_Z 11
+#define SINS_VR_GYRO_SCALE_FACTOR_SIGMA 12
+#define SINS_VR_GYRO_MISALIGNMENT_XY 13
+#define SINS_VR_GYRO_MISALIGNMENT_XZ 14
+#define SINS_VR_GYRO_MISALIGNMENT_YX 15
+#define SINS_VR_GYRO_MISALIGNMENT_YZ 16
+#define SINS_VR_GYRO_MISALIGNMENT_ZX 17
+#define SINS_VR_GYRO_MISALIGNMENT_ZY 18
+#define SINS_VR_GYRO_MISALIGNMENT_SIGMA 19
+#define SINS_VR_GYRO_G_SENSITIVITY_XX 20
+#define SINS_VR_GYRO_G_SENSITIVITY_XY 21
+#define SINS_VR_GYRO_G_SENSITIVITY_XZ 22
+#define SINS_VR_GYRO_G_SENSITIVITY_YX 23
+#define SINS_VR_GYRO_G_SENSITIVITY_YY 24
+#define SINS_VR_GYRO_G_SENSITIVITY_YZ 25
+#define SINS_VR_GYRO_G_SENSITIVITY_ZX 26
+#define SINS_VR_GYRO_G_SENSITIVITY_ZY 27
+#define SINS_VR_GYRO_G_SENSITIVITY_ZZ 28
+#define SINS_VR_GYRO_G_SENSITIVITY_SIGMA 29
+#define SINS_VR_ACCEL_VRW 30
+#define SINS_VR_ACCEL_TURN_ON_BIAS_SIGMA 31
+#define SINS_VR_ACCEL_MARKOV_BIAS_SIGMA 32
+#define SINS_VR_ACCEL_MARKOV_BIAS_TIME 33
+#define SINS_VR_ACCEL_RANDOM_WALK 34
+#define SINS_VR_ACCEL_BIAS_X 35
+#define SINS_VR_ACCEL_BIAS_Y 36
+#define SINS_VR_ACCEL_BIAS_Z 37
+#define SINS_VR_ACCEL_SCALE_FACTOR_X 38
+#define SINS_VR_ACCEL_SCALE_FACTOR_Y 39
+#define SINS_VR_ACCEL_SCALE_FACTOR_Z 40
+#define SINS_VR_ACCEL_SCALE_FACTOR_SIGMA 41
+#define SINS_VR_ACCEL_MISALIGNMENT_XY 42
+#define SINS_VR_ACCEL_MISALIGNMENT_XZ 43
+#define SINS_VR_ACCEL_MISALIGNMENT_YX 44
+#define SINS_VR_ACCEL_MISALIGNMENT_YZ 45
+#define SINS_VR_ACCEL_MISALIGNMENT_ZX 46
+#define SINS_VR_ACCEL_MISALIGNMENT_ZY 47
+#define SINS_VR_ACCEL_MISALIGNMENT_SIGMA 48
+#define SINS_VR_INIT_ATTITUDE_ERROR_NORTH 49
+#define SINS_VR_INIT_ATTITUDE_ERROR_EAST 50
+#define SINS_VR_INIT_ATTITUDE_ERROR_DOWN 51
+#define SINS_VR_INIT_VELOCITY_ERROR_NORTH 52
+#define SINS_VR_INIT_VELOCITY_ERROR_EAST 53
+#define SINS_VR_INIT_VELOCITY_ERROR_DOWN 54
+#define SINS_VR_INIT_POSITION_ERROR_NORTH 55
+#define SINS_VR_INIT_POSITION_ERROR_EAST 56
+#define SINS_VR_INIT_POSITION_ERROR_DOWN 57
+#define SINS_VR_INIT_ATTITUDE_SIGMA_NORTH 58
+#define SINS_VR_INIT_ATTITUDE_SIGMA_EAST 59
+#define SINS_VR_INIT_ATTITUDE_SIGMA_DOWN 60
+#define SINS_VR_INIT_VELOCITY_SIGMA_NORTH 61
+#define SINS_VR_INIT_VELOCITY_SIGMA_EAST 62
+#define SINS_VR_INIT_VELOCITY_SIGMA_DOWN 63
+#define SINS_VR_INIT_POSITION_SIGMA_NORTH 64
+#define SINS_VR_INIT_POSITION_SIGMA_EAST 65
+#define SINS_VR_INIT_POSITION_SIGMA_DOWN 66
+#define SINS_VR_EARTH_MODEL 67
+#define SINS_VR_EARTH_G 68
+#define SINS_VR_EARTH_RADIUS 69
+#define SINS_VR_EARTH_RATE 70
+#define SINS_VR_LATITUDE 71
+#define SINS_VR_VERTICAL_CHANNEL 72
+#define SINS_VR_SEED 73
+#define SINS_VR_NOISE_ENABLED 74
+#define SINS_VR_GYRO_BIAS_INPUT_X 75
+#define SINS_VR_GYRO_BIAS_INPUT_Y 76
+#define SINS_VR_GYRO_BIAS_INPUT_Z 77
+#define SINS_VR_GYRO_NOISE_INPUT_X 78
+#define SINS_VR_GYRO_NOISE_INPUT_Y 79
+#define SINS_VR_GYRO_NOISE_INPUT_Z 80
+#define SINS_VR_ACCEL_BIAS_INPUT_X 81
+#define SINS_VR_ACCEL_BIAS_INPUT_Y 82
+#define SINS_VR_ACCEL_BIAS_INPUT_Z 83
+#define SINS_VR_ACCEL_NOISE_INPUT_X 84
+#define SINS_VR_ACCEL_NOISE_INPUT_Y 85
+#define SINS_VR_ACCEL_NOISE_INPUT_Z 86
+#define SINS_VR_TRUTH_LATITUDE 87
+#define SINS_VR_TRUTH_HEIGHT 88
+#define SINS_VR_TRUTH_VELOCITY_NORTH 89
+#define SINS_VR_TRUTH_VELOCITY_EAST 90
+#define SINS_VR_TRUTH_VELOCITY_DOWN 91
+#define SINS_VR_TRUTH_ATTITUDE_ROLL 92
+#define SINS_VR_TRUTH_ATTITUDE_PITCH 93
+#define SINS_VR_TRUTH_ATTITUDE_HEADING 94
+#define SINS_VR_TRUTH_SPECIFIC_FORCE_X 95
+#define SINS_VR_TRUTH_SPECIFIC_FORCE_Y 96
+#define SINS_VR_TRUTH_SPECIFIC_FORCE_Z 97
+#define SINS_VR_TRUTH_ANGULAR_RATE_X 98
+#define SINS_VR_TRUTH_ANGULAR_RATE_Y 99
+#define SINS_VR_TRUTH_ANGULAR_RATE_Z 100
+#define SINS_VR_ATTITUDE_ERROR_NORTH 101
+#define SINS_VR_ATTITUDE_ERROR_EAST 102
+#define SINS_VR_ATTITUDE_ERROR_DOWN 103
+#define SINS_VR_ATTITUDE_ERROR_ROLL 104
+#define SINS_VR_ATTITUDE_ERROR_PITCH 105
+#define SINS_VR_ATTITUDE_ERROR_HEADING 106
+#define SINS_VR_VELOCITY_ERROR_NORTH 107
+#define SINS_VR_VELOCITY_ERROR_EAST 108
+#define SINS_VR_VELOCITY_ERROR_DOWN 109
+#define SINS_VR_POSITION_ERROR_NORTH 110
+#define SINS_VR_POSITION_ERROR_EAST 111
+#define SINS_VR_POSITION_ERROR_DOWN 112
+#define SINS_VR_GYRO_TOTAL_ERROR_X 113
+#define SINS_VR_GYRO_TOTAL_ERROR_Y 114
+#define SINS_VR_GYRO_TOTAL_ERROR_Z 115
+#define SINS_VR_ACCEL_TOTAL_ERROR_X 116
+#define SINS_VR_ACCEL_TOTAL_ERROR_Y 117
+#define SINS_VR_ACCEL_TOTAL_ERROR_Z 118
+#define SINS_VR_POSITION_ERROR_HORIZONTAL 119
+#define SINS_VR_SIGMA_ATTITUDE_NORTH 120
+#define SINS_VR_SIGMA_ATTITUDE_EAST 121
+#define SINS_VR_SIGMA_ATTITUDE_DOWN 122
+#define SINS_VR_SIGMA_VELOCITY_NORTH 123
+#define SINS_VR_SIGMA_VELOCITY_EAST 124
+#define SINS_VR_SIGMA_VELOCITY_DOWN 125
+#define SINS_VR_SIGMA_POSITION_NORTH 126
+#define SINS_VR_SIGMA_POSITION_EAST 127
+#define SINS_VR_SIGMA_POSITION_DOWN 128
+#define SINS_VR_SIGMA_POSITION_HORIZONTAL 129
 
-#define SINS_N_PARAMETERS 33 /* value references 0 .. 32 */
-#define SINS_N_REAL_PARAMS 29
-#define SINS_N_INTEGER_PARAMS 4 /* Integer and Boolean, stored as int */
-#define SINS_VR_FIRST_INPUT 33
-#define SINS_N_INPUT_VARS 12
-#define SINS_VR_FIRST_OUTPUT 45
+#define SINS_N_PARAMETERS 75 /* value references 0 .. 74 */
+#define SINS_N_REAL_PARAMS 70
+#define SINS_N_INTEGER_PARAMS 5 /* Integer and Boolean, stored as int */
+#define SINS_VR_FIRST_INPUT 75
+#define SINS_N_INPUT_VARS 26
+#define SINS_VR_FIRST_OUTPUT 101
 #define SINS_N_OUTPUT_VARS 29
-#define SINS_N_VARIABLES 74
-#define SINS_VR_TIME 74 /* FMI 3.0 only: the independent variable */
+#define SINS_N_VARIABLES 130
+#define SINS_VR_TIME 130 /* FMI 3.0 only: the independent variable */
 
 /* Stochastic sources per sensor axis (sensors.SOURCE_TABLE), in state order. */
 #define SINS_N_SENSORS 2
@@ -139,8 +205,8 @@ enum {
 
 /* Identities of the native FMUs: name-based UUIDs of the interface above, so a
  * changed interface never passes for the old one (codegen.interface_guid). */
-#define SINS_FMI2_GUID "{95e19bfb-53eb-5c61-a446-6fb5b7aa3025}"
-#define SINS_FMI3_TOKEN "{71ccedbe-4558-534c-a121-aa1093c9b49d}"
+#define SINS_FMI2_GUID "{050a1a49-d7fb-589e-8a6f-b77c2af4d17f}"
+#define SINS_FMI3_TOKEN "{944d3ebe-dac4-5ae5-9d9b-bb6f501ee22f}"
 
 /* Serialized FMU state: byte offset of each header field (codegen.state_layout). */
 #define SINS_STATE_AT_MAGIC 0u /* 16 bytes: magic "SinsErrorsNative" (no terminator) */
@@ -148,21 +214,53 @@ enum {
 #define SINS_STATE_AT_SIZE 20u /* 4 bytes: total size in bytes */
 #define SINS_STATE_AT_PHASE 24u /* 4 bytes: life-cycle phase, 1 .. 4 */
 #define SINS_STATE_AT_N 28u /* 4 bytes: number of model states, 0 without a run */
-#define SINS_STATE_AT_INTEGERS 32u /* 16 bytes: Integer/Boolean parameters as int32, value-reference order */
-#define SINS_STATE_AT_REALS 48u /* 232 bytes: Real parameters, value-reference order */
-#define SINS_STATE_AT_INPUTS 280u /* 96 bytes: inputs, value-reference order */
-#define SINS_STATE_AT_TIME 376u /* 8 bytes: time [s] */
-#define SINS_STATE_AT_STEPS 384u /* 8 bytes: steps taken (uint64) */
-#define SINS_STATE_AT_NORMALS 392u /* 8 bytes: position of the normal stream (uint64) */
-#define SINS_STATE_AT_EXTERNAL 400u /* 48 bytes: external sensor errors last applied */
-#define SINS_STATE_AT_BLOCK_STEP 448u /* 8 bytes: step size of the running covariance block [s] */
-#define SINS_STATE_AT_LAST_STEP 456u /* 8 bytes: step size of the last step [s] */
-#define SINS_STATE_AT_BLOCK_OFFSET 464u /* 8 bytes: steps taken in the running block (uint64) */
-#define SINS_STATE_HEADER 472u /* then z (8 n) and P0 (8 n^2) */
+#define SINS_STATE_AT_INTEGERS 32u /* 20 bytes: Integer/Boolean parameters as int32, value-reference order */
+#define SINS_STATE_AT_REALS 52u /* 560 bytes: Real parameters, value-reference order */
+#define SINS_STATE_AT_INPUTS 612u /* 208 bytes: inputs, value-reference order */
+#define SINS_STATE_AT_TIME 820u /* 8 bytes: time [s] */
+#define SINS_STATE_AT_STEPS 828u /* 8 bytes: steps taken (uint64) */
+#define SINS_STATE_AT_NORMALS 836u /* 8 bytes: position of the normal stream (uint64) */
+#define SINS_STATE_AT_EXTERNAL 844u /* 48 bytes: external sensor errors last applied */
+#define SINS_STATE_AT_BLOCK_STEP 892u /* 8 bytes: step size of the running covariance block [s] */
+#define SINS_STATE_AT_LAST_STEP 900u /* 8 bytes: step size of the last step [s] */
+#define SINS_STATE_AT_BLOCK_OFFSET 908u /* 8 bytes: steps taken in the running block (uint64) */
+#define SINS_STATE_AT_TRUTH 916u /* 112 bytes: truth the model is at (truth.py order) */
+#define SINS_STATE_AT_LAST_TRUTH 1028u /* 112 bytes: model truth of the last step (its block operators) */
+#define SINS_STATE_HEADER 1140u /* then z (8 n) and P0 (8 n^2) */
 
-/* The one rule across parameters (params.LATITUDE_EARTH_RATE); %s: the latitude. */
+/* The rules across parameters (params.LATITUDE_EARTH_RATE, WGS84_NEEDS_EARTH_RATE);
+ * %s: the latitude, %d: earth.model. */
 #define SINS_LATITUDE_EARTH_RATE_MESSAGE \
     "latitude must satisfy |latitude| < pi/2 rad (90 deg) in earth_rate mode, got %s"
+#define SINS_WGS84_NEEDS_EARTH_RATE_MESSAGE \
+    "earth.model must be 0 (sphere) in mode 1 (schuler), got %d: the paper's model has one radius; WGS-84 needs mode 2 or 3"
+
+/* The truth vector (truth.TRUTH_INPUT_NAMES): first index of each quantity. */
+#define SINS_N_TRUTH 14
+#define SINS_TRUTH_LATITUDE 0
+#define SINS_TRUTH_HEIGHT 1
+#define SINS_TRUTH_VELOCITY 2
+#define SINS_TRUTH_ATTITUDE 5
+#define SINS_TRUTH_SPECIFIC_FORCE 8
+#define SINS_TRUTH_ANGULAR_RATE 11
+/* Why a truth input is refused (truth.TRUTH_MESSAGE): name, span, value. */
+#define SINS_TRUTH_MESSAGE \
+    "input %s must be a finite number in %s, got %s"
+
+/* earth.model values and the WGS-84 constants (earth.py). */
+#define SINS_EARTH_SPHERE 0
+#define SINS_EARTH_WGS84 1
+#define SINS_WGS84_A 6378137.0
+#define SINS_WGS84_F 0.0033528106647474805
+#define SINS_WGS84_E2 0.0066943799901413165
+#define SINS_WGS84_GAMMA_E 9.7803253359
+#define SINS_WGS84_K 0.00193185265241
+#define SINS_WGS84_M 0.00344978600308
+
+/* Motion-dependent sensor errors (sensors.MOTION_SOURCES): matrices, states at most. */
+enum { SINS_SENSED_RATE, SINS_SENSED_FORCE };
+#define SINS_N_MOTION_SOURCES 5
+#define SINS_MAX_MOTION 27
 
 enum { SINS_REAL, SINS_INTEGER, SINS_BOOLEAN };
 
@@ -176,12 +274,42 @@ typedef struct {
     const char *allowed;  /* for messages: "<name> must be <allowed>, got <v>" */
 } SinsParameterInfo;
 
+/* One truth input (truth.TruthInput): its value reference and allowed range. */
+typedef struct {
+    unsigned vr;
+    double low, high;
+    int open_range;      /* low < x < high, else low <= x <= high */
+    const char *span;    /* the range as SINS_TRUTH_MESSAGE gives it */
+} SinsTruthInfo;
+
+/* One matrix of motion-dependent errors of one sensor (sensors.MOTION_SOURCES): the
+ * known elements at known (n_elements doubles in SinsSensorParams), the 1-sigma of each
+ * random one at sigma; element k is row[k]'s sensitivity to input col[k] of what it
+ * senses (SINS_SENSED_RATE: w_ib^b, SINS_SENSED_FORCE: f^b). */
+typedef struct {
+    int sensor;          /* 0 gyro, 1 accelerometer */
+    int sensed;          /* SINS_SENSED_RATE or SINS_SENSED_FORCE */
+    size_t known;        /* offset in SinsSensorParams of the known elements */
+    size_t sigma;        /* offset in SinsSensorParams of the sigma */
+    int n_elements;
+    int row[9], col[9];
+} SinsMotionSource;
+
 /* Indexed by value reference. */
 extern const SinsParameterInfo sins_parameters[SINS_N_PARAMETERS];
 /* Every variable's name, indexed by value reference. */
 extern const char *const sins_variable_names[SINS_N_VARIABLES];
-/* The sensor error each input adds to: gyro x y z = 0 1 2, accel x y z = 3 4 5. */
+/* The sensor error each input adds to: gyro x y z = 0 1 2, accel x y z = 3 4 5; -1 for
+ * a truth input. */
 extern const int sins_input_target[SINS_N_INPUT_VARS];
+/* Each input's place in the truth vector (SINS_TRUTH_*), -1 for a sensor error. */
+extern const int sins_input_truth_index[SINS_N_INPUT_VARS];
+/* Each input's start value. */
+extern const double sins_input_start[SINS_N_INPUT_VARS];
+/* The truth inputs in truth-vector order. */
+extern const SinsTruthInfo sins_truth_inputs[SINS_N_TRUTH];
+/* The motion-dependent error matrices in state (and draw) order. */
+extern const SinsMotionSource sins_motion_sources[SINS_N_MOTION_SOURCES];
 /* Value references of the Integer/Boolean and of the Real parameters, in order. */
 extern const unsigned sins_integer_vrs[SINS_N_INTEGER_PARAMS];
 extern const unsigned sins_real_vrs[SINS_N_REAL_PARAMS];

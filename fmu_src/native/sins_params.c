@@ -106,10 +106,15 @@ int sins_params_validate(const SinsParams *p, char *msg, size_t size)
         snprintf(msg, size, "%s must be %s, got %s", info->name, info->allowed, text);
         return -1;
     }
-    /* the one rule across parameters (params.LATITUDE_EARTH_RATE): tan(latitude) in F */
+    /* the rules across parameters: params.LATITUDE_EARTH_RATE, tan(latitude) in F */
     if (p->mode == SINS_EARTH_RATE && !(fabs(p->latitude) < limit)) {
         sins_format_double(p->latitude, text, sizeof text);
         snprintf(msg, size, SINS_LATITUDE_EARTH_RATE_MESSAGE, text);
+        return -1;
+    }
+    /* params.WGS84_NEEDS_EARTH_RATE: the Schuler model is the sphere's */
+    if (p->mode == SINS_SCHULER && p->earth.model != 0) {
+        snprintf(msg, size, SINS_WGS84_NEEDS_EARTH_RATE_MESSAGE, p->earth.model);
         return -1;
     }
     return 0;

@@ -122,6 +122,10 @@ void sins_state_write(const SinsModel *m, unsigned char *buf)
         put_f64(buf + SINS_STATE_AT_BLOCK_STEP, sins_covariance_block_step(c));
         put_f64(buf + SINS_STATE_AT_LAST_STEP, c->last_step);
         put_u64(buf + SINS_STATE_AT_BLOCK_OFFSET, (uint64_t)c->offset);
+        for (i = 0; i < SINS_N_TRUTH; ++i) {
+            put_f64(buf + SINS_STATE_AT_TRUTH + 8 * i, m->run.truth[i]);
+            put_f64(buf + SINS_STATE_AT_LAST_TRUTH + 8 * i, m->run.ops_truth[i]);
+        }
         for (i = 0; i < n; ++i) {
             put_f64(buf + SINS_STATE_HEADER + 8 * i, sins_stepper_states(&m->run)[i]);
         }
@@ -201,6 +205,47 @@ static int finite_doubles(const unsigned char *at, size_t count, const char *wha
     return 0;
 }
 
+static void read_truth(const unsigned char *at, double truth[SINS_N_TRUTH])
+{
+    int i;
+    for (i = 0; i < SINS_N_TRUTH; ++i) {
+        truth[i] = get_f64(at + 8 * i);
+    }
+}
+
+/* The truth fields of a run with valid parameters: the truth passes the inputs' check; the
+ * last step's truth is the parked one in modes 1 and 2, a valid one in mode 3, and the
+ * model's own while a covariance block runs (blocks never span truths). */
+static int check_truths(const unsigned char *buf, const SinsParams *params, int block,
+                        char *msg, size_t msg_size)
+{
+    double truth[SINS_N_TRUTH], last[SINS_N_TRUTH], parked[SINS_N_TRUTH];
+    char why[300];
+    read_truth(buf + SINS_STATE_AT_TRUTH, truth);
+    read_truth(buf + SINS_STATE_AT_LAST_TRUTH, last);
+    if (sins_check_truth(truth, why, sizeof why) != 0) {
+        snprintf(msg, msg_size, "malformed state: truth (%s)", why);
+        return -1;
+    }
+    if (params->mode != SINS_MOVING) {
+        sins_parked_truth(params, parked);
+        if (!sins_same_truth(last, parked)) {
+            return fail(msg, msg_size, "malformed state: last step's truth is not the parked "
+                                       "one of modes 1 and 2");
+        }
+        return 0;
+    }
+    if (sins_check_truth(last, why, sizeof why) != 0) {
+        snprintf(msg, msg_size, "malformed state: last step's truth (%s)", why);
+        return -1;
+    }
+    if (block && !sins_same_truth(last, truth)) {
+        return fail(msg, msg_size, "malformed state: a covariance block at a truth other than "
+                                   "the model's");
+    }
+    return 0;
+}
+
 /* The fields of a run (n > 0): values it can hold (sins_state.h). */
 static int check_run(const unsigned char *buf, uint32_t n, char *msg, size_t msg_size)
 {
@@ -228,6 +273,9 @@ static int check_run(const unsigned char *buf, uint32_t n, char *msg, size_t msg
         (steps == 0) != (last_step == 0.0) || offset > SINS_BLOCK ||
         (offset > 0) != (block_step > 0.0) || (offset > 0 && block_step != last_step)) {
         return fail(msg, msg_size, "malformed state: covariance block fields");
+    }
+    if (check_truths(buf, &params, offset > 0, msg, msg_size) != 0) {
+        return -1;
     }
     if (finite_doubles(buf + SINS_STATE_AT_EXTERNAL, SINS_N_INPUTS,
                        "an external sensor error is", msg, msg_size) != 0 ||
@@ -258,7 +306,7 @@ int sins_state_check(const unsigned char *buf, size_t size, char *msg, size_t ms
         snprintf(msg, msg_size,
                  version < SINS_STATE_VERSION
                      ? "state layout version %u is no longer read (this FMU reads version %u, "
-                       "which carries a checksum): save the state again with this FMU"
+                       "which carries the truth of mode 3): save the state again with this FMU"
                      : "state layout version %u is newer than this FMU's (version %u)",
                  (unsigned)version, SINS_STATE_VERSION);
         return -1;
@@ -345,6 +393,14 @@ int sins_state_read(SinsModel *m, const unsigned char *buf, size_t size, char *m
             values[i] = get_f64(buf + SINS_STATE_HEADER + 8 * i);
         }
         sins_stepper_set_states(&next->run, values);
+        {
+            double truth[SINS_N_TRUTH];
+            /* the model at the state's truth, the block operators at its last step's */
+            read_truth(buf + SINS_STATE_AT_TRUTH, truth);
+            sins_stepper_set_truth(&next->run, truth);
+            read_truth(buf + SINS_STATE_AT_LAST_TRUTH, truth);
+            sins_stepper_set_ops_truth(&next->run, truth);
+        }
         {
             const double block_step = get_f64(buf + SINS_STATE_AT_BLOCK_STEP);
             const SinsDiscretisation *block = NULL;

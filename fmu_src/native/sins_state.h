@@ -51,7 +51,7 @@
 #include "sins_core.h"
 #include "sins_variables.h"
 
-#define SINS_STATE_VERSION 4u
+#define SINS_STATE_VERSION 5u
 /* SINS_STATE_HEADER and the SINS_STATE_AT_* offsets of the fields above: sins_interface.h */
 #define SINS_STATE_TRAILER 4u /* the CRC-32 */
 

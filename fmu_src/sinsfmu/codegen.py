@@ -23,8 +23,10 @@ from dataclasses import fields, is_dataclass
 from pathlib import Path
 from typing import Any
 
-from .params import LATITUDE_EARTH_RATE, PARAMETER_SPECS, SinsParameters
-from .sensors import AXES, SENSORS, SOURCES
+from . import earth, truth
+from .params import LATITUDE_EARTH_RATE, PARAMETER_SPECS, WGS84_NEEDS_EARTH_RATE, SinsParameters
+from .sensors import AXES, MOTION_SOURCES, SENSORS, SOURCES
+from .truth import TRUTH_INPUTS, TRUTH_MESSAGE
 from .variables import INPUTS, OUTPUTS, VARIABLES
 
 NATIVE_DIR = Path(__file__).resolve().parent.parent / "native"
@@ -76,16 +78,15 @@ def _member_lines(obj: Any, prefix: str, structs: dict[str, list[str]]) -> list[
         path = f"{prefix}{member}"
         if info is None:
             struct = STRUCT_NAMES[type(value).__name__]
-            body = _member_lines(value, path + ".", structs)
-            known = structs.setdefault(struct, [_strip_names(line) for line in body])
-            if known != [_strip_names(line) for line in body]:
-                raise ValueError(f"{struct}: the groups sharing it declare different members")
+            body = [_strip_names(line) for line in _member_lines(value, path + ".", structs)]
+            structs[struct] = _merged(struct, structs.get(struct, []), body)
             lines.append(f"    {struct} {member};")
         elif is_dataclass(value):
             spec = by_path[f"{path}[0]"]
-            n = len(fields(value))
+            elements = [f.name for f in fields(value)]
             lines.append(
-                f"    double {member}[{n}]; /* {_axes_comment(spec.name)} [{spec.unit}] */"
+                f"    double {member}[{len(elements)}]; "
+                f"/* {_elements_comment(spec.name, elements)} [{spec.unit}] */"
             )
         else:
             spec = by_path[path]
@@ -95,8 +96,19 @@ def _member_lines(obj: Any, prefix: str, structs: dict[str, list[str]]) -> list[
     return lines
 
 
-def _axes_comment(name: str) -> str:
-    return _comment(name.rsplit(".", 1)[0] + ".{" + ",".join(AXES) + "}")
+def _elements_comment(name: str, elements: list[str]) -> str:
+    return _comment(name.rsplit(".", 1)[0] + ".{" + ",".join(elements) + "}")
+
+
+def _merged(struct: str, known: list[str], body: list[str]) -> list[str]:
+    """The members of a struct shared by groups (the two sensors): the longer member list,
+    when the other is a subsequence of it (a member only one group has, such as the gyro's
+    g_sensitivity, stays 0 in the others); anything else is an error."""
+    longer, shorter = (known, body) if len(known) >= len(body) else (body, known)
+    rest = iter(longer)
+    if not all(any(line == other for other in rest) for line in shorter):
+        raise ValueError(f"{struct}: the groups sharing it declare members in different orders")
+    return longer
 
 
 def _strip_names(line: str) -> str:
@@ -165,6 +177,8 @@ def state_layout() -> list[tuple[str, int, str]]:
         ("BLOCK_STEP", 8, "step size of the running covariance block [s]"),
         ("LAST_STEP", 8, "step size of the last step [s]"),
         ("BLOCK_OFFSET", 8, "steps taken in the running block (uint64)"),
+        ("TRUTH", 8 * len(TRUTH_INPUTS), "truth the model is at (truth.py order)"),
+        ("LAST_TRUTH", 8 * len(TRUTH_INPUTS), "model truth of the last step (its block operators)"),
     ]
 
 
@@ -219,9 +233,18 @@ def header_text() -> str:
     lines += [
         f"#define SINS_STATE_HEADER {offset}u /* then z (8 n) and P0 (8 n^2) */",
         "",
-        "/* The one rule across parameters (params.LATITUDE_EARTH_RATE); %s: the latitude. */",
+        "/* The rules across parameters (params.LATITUDE_EARTH_RATE, WGS84_NEEDS_EARTH_RATE);",
+        " * %s: the latitude, %d: earth.model. */",
         "#define SINS_LATITUDE_EARTH_RATE_MESSAGE \\",
         f"    {_c_string(LATITUDE_EARTH_RATE.format(value='%s'))}",
+        "#define SINS_WGS84_NEEDS_EARTH_RATE_MESSAGE \\",
+        f"    {_c_string(WGS84_NEEDS_EARTH_RATE.format(value='%d'))}",
+        "",
+        *_truth_lines(),
+        "",
+        *_earth_lines(),
+        "",
+        *_motion_lines(),
         "",
         "enum { SINS_REAL, SINS_INTEGER, SINS_BOOLEAN };",
         "",
@@ -235,12 +258,42 @@ def header_text() -> str:
         '    const char *allowed;  /* for messages: "<name> must be <allowed>, got <v>" */',
         "} SinsParameterInfo;",
         "",
+        "/* One truth input (truth.TruthInput): its value reference and allowed range. */",
+        "typedef struct {",
+        "    unsigned vr;",
+        "    double low, high;",
+        "    int open_range;      /* low < x < high, else low <= x <= high */",
+        "    const char *span;    /* the range as SINS_TRUTH_MESSAGE gives it */",
+        "} SinsTruthInfo;",
+        "",
+        "/* One matrix of motion-dependent errors of one sensor (sensors.MOTION_SOURCES): the",
+        " * known elements at known (n_elements doubles in SinsSensorParams), the 1-sigma of each",
+        " * random one at sigma; element k is row[k]'s sensitivity to input col[k] of what it",
+        " * senses (SINS_SENSED_RATE: w_ib^b, SINS_SENSED_FORCE: f^b). */",
+        "typedef struct {",
+        "    int sensor;          /* 0 gyro, 1 accelerometer */",
+        "    int sensed;          /* SINS_SENSED_RATE or SINS_SENSED_FORCE */",
+        "    size_t known;        /* offset in SinsSensorParams of the known elements */",
+        "    size_t sigma;        /* offset in SinsSensorParams of the sigma */",
+        "    int n_elements;",
+        "    int row[9], col[9];",
+        "} SinsMotionSource;",
+        "",
         "/* Indexed by value reference. */",
         "extern const SinsParameterInfo sins_parameters[SINS_N_PARAMETERS];",
         "/* Every variable's name, indexed by value reference. */",
         "extern const char *const sins_variable_names[SINS_N_VARIABLES];",
-        "/* The sensor error each input adds to: gyro x y z = 0 1 2, accel x y z = 3 4 5. */",
+        "/* The sensor error each input adds to: gyro x y z = 0 1 2, accel x y z = 3 4 5; -1 for",
+        " * a truth input. */",
         "extern const int sins_input_target[SINS_N_INPUT_VARS];",
+        "/* Each input's place in the truth vector (SINS_TRUTH_*), -1 for a sensor error. */",
+        "extern const int sins_input_truth_index[SINS_N_INPUT_VARS];",
+        "/* Each input's start value. */",
+        "extern const double sins_input_start[SINS_N_INPUT_VARS];",
+        "/* The truth inputs in truth-vector order. */",
+        "extern const SinsTruthInfo sins_truth_inputs[SINS_N_TRUTH];",
+        "/* The motion-dependent error matrices in state (and draw) order. */",
+        "extern const SinsMotionSource sins_motion_sources[SINS_N_MOTION_SOURCES];",
         "/* Value references of the Integer/Boolean and of the Real parameters, in order. */",
         "extern const unsigned sins_integer_vrs[SINS_N_INTEGER_PARAMS];",
         "extern const unsigned sins_real_vrs[SINS_N_REAL_PARAMS];",
@@ -268,6 +321,25 @@ def source_text() -> str:
     reals = [str(vr) for vr, p in enumerate(PARAMETER_SPECS) if p.type == "Real"]
     names = [f"    {_c_string(v.name)}," for v in VARIABLES]
     targets = ", ".join(str(v.target) for v in INPUTS)
+    truth_index = ", ".join(str(v.truth_index) for v in INPUTS)
+    starts = ", ".join(_c_double(float(v.start)) for v in INPUTS)
+    by_name = {v.name: vr for vr, v in enumerate(VARIABLES)}
+    truths = [
+        f"    {{{by_name[t.name]}, {_c_double(t.low)}, {_c_double(t.high)}, "
+        f"{int(t.open_range)}, {_c_string(t.span())}}},"
+        for t in TRUTH_INPUTS
+    ]
+    motion = []
+    for source in MOTION_SOURCES:
+        for sensor in source.sensors:
+            element_rows = ", ".join(str(i) for i, _ in source.elements)
+            element_cols = ", ".join(str(j) for _, j in source.elements)
+            motion.append(
+                f"    {{{SENSORS.index(sensor)}, SINS_SENSED_{source.sensed_by(sensor).upper()}, "
+                f"offsetof(SinsSensorParams, {source.known}),\n"
+                f"     offsetof(SinsSensorParams, {source.sigma}), {len(source.elements)}, "
+                f"{{{element_rows}}}, {{{element_cols}}}}}, /* {sensor}.{source.name} */"
+            )
     return "\n".join(
         [
             _BANNER.format(name=SOURCE),
@@ -281,13 +353,65 @@ def source_text() -> str:
             *names,
             "};",
             "",
-            f"const int sins_input_target[SINS_N_INPUT_VARS] = {{{targets}}};",
+            _wrap(f"const int sins_input_target[SINS_N_INPUT_VARS] = {{{targets}}};"),
+            _wrap(f"const int sins_input_truth_index[SINS_N_INPUT_VARS] = {{{truth_index}}};"),
+            _wrap(f"const double sins_input_start[SINS_N_INPUT_VARS] = {{{starts}}};"),
+            "",
+            "const SinsTruthInfo sins_truth_inputs[SINS_N_TRUTH] = {",
+            *truths,
+            "};",
+            "",
+            "const SinsMotionSource sins_motion_sources[SINS_N_MOTION_SOURCES] = {",
+            *motion,
+            "};",
             "",
             f"const unsigned sins_integer_vrs[SINS_N_INTEGER_PARAMS] = {{{', '.join(ints)}}};",
             _wrap(f"const unsigned sins_real_vrs[SINS_N_REAL_PARAMS] = {{{', '.join(reals)}}};"),
             "",
         ]
     )
+
+
+def _truth_lines() -> list[str]:
+    """The truth vector's layout (truth.py) and the text refusing a truth input."""
+    places = [
+        ("LATITUDE", truth.LATITUDE),
+        ("HEIGHT", truth.HEIGHT),
+        ("VELOCITY", truth.VELOCITY.start),
+        ("ATTITUDE", truth.ATTITUDE.start),
+        ("SPECIFIC_FORCE", truth.SPECIFIC_FORCE.start),
+        ("ANGULAR_RATE", truth.ANGULAR_RATE.start),
+    ]
+    return [
+        "/* The truth vector (truth.TRUTH_INPUT_NAMES): first index of each quantity. */",
+        f"#define SINS_N_TRUTH {len(TRUTH_INPUTS)}",
+        *[f"#define SINS_TRUTH_{name} {index}" for name, index in places],
+        "/* Why a truth input is refused (truth.TRUTH_MESSAGE): name, span, value. */",
+        "#define SINS_TRUTH_MESSAGE \\",
+        f"    {_c_string(TRUTH_MESSAGE.format(name='%s', span='%s', value='%s'))}",
+    ]
+
+
+def _earth_lines() -> list[str]:
+    """The Earth models (earth.py)."""
+    constants = ("WGS84_A", "WGS84_F", "WGS84_E2", "WGS84_GAMMA_E", "WGS84_K", "WGS84_M")
+    return [
+        "/* earth.model values and the WGS-84 constants (earth.py). */",
+        f"#define SINS_EARTH_SPHERE {earth.SPHERE}",
+        f"#define SINS_EARTH_WGS84 {earth.WGS84}",
+        *[f"#define SINS_{name} {_c_double(getattr(earth, name))}" for name in constants],
+    ]
+
+
+def _motion_lines() -> list[str]:
+    """Counts of the motion-dependent error matrices (sensors.MOTION_SOURCES)."""
+    groups = [(s, sensor) for s in MOTION_SOURCES for sensor in s.sensors]
+    return [
+        "/* Motion-dependent sensor errors (sensors.MOTION_SOURCES): matrices, states at most. */",
+        "enum { SINS_SENSED_RATE, SINS_SENSED_FORCE };",
+        f"#define SINS_N_MOTION_SOURCES {len(groups)}",
+        f"#define SINS_MAX_MOTION {sum(len(s.elements) for s, _ in groups)}",
+    ]
 
 
 def _wrap(line: str, width: int = 96) -> str:

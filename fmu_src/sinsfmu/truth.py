@@ -37,14 +37,21 @@ class TruthInput:
     high: float
     open_range: bool = False
 
+    def span(self) -> str:
+        """The allowed range as the messages give it, e.g. ``[-1e+05, 100000] m/s``."""
+        brackets = ("(", ")") if self.open_range else ("[", "]")
+        return f"{brackets[0]}{self.low:g}, {self.high:g}{brackets[1]} {self.unit}"
+
     def message(self, value: float) -> str | None:
         """Why ``value`` is refused, or None when it is allowed."""
         inside = self.low < value < self.high if self.open_range else self.low <= value <= self.high
         if inside:
             return None
-        brackets = ("(", ")") if self.open_range else ("[", "]")
-        span = f"{brackets[0]}{self.low:g}, {self.high:g}{brackets[1]} {self.unit}"
-        return f"input {self.name} must be a finite number in {span}, got {value!r}"
+        return TRUTH_MESSAGE.format(name=self.name, span=self.span(), value=repr(value))
+
+
+TRUTH_MESSAGE = "input {name} must be a finite number in {span}, got {value}"
+"""Why a truth input is refused (:meth:`TruthInput.message`; the native core's text too)."""
 
 
 def _triple(
