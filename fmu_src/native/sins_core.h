@@ -5,8 +5,9 @@
  *                            P+ = Phi P Phi^T + Qd (a block of steps at a time while h
  *                            repeats, sins_covariance.h).
  * Random numbers (DESIGN 3.5), one Philox4x64-10 normal stream keyed by seed:
- *  1. at reset: one normal per randomly initialised bias state, in state order (turn-on
- *     biases gyro x y z, accelerometer x y z, then Gauss-Markov biases in the same order);
+ *  1. at reset: one normal per sensor state with a sigma at t = 0, in state order (turn-on
+ *     biases, Gauss-Markov biases, then the random motion-dependent constants), then one
+ *     per navigation error with an initial sigma (attitude, velocity, position; N E D);
  *  2. per step: n normals, one per state of z in state order (see sins_model.h), including
  *     states whose row of S is zero.
  * With noise_enabled = 0 nothing is drawn: z follows its mean; P is propagated as always.

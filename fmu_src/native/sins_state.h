@@ -1,34 +1,36 @@
 /* The complete state of one FMU instance and its serialized form (FMI get/set/serialize
  * FMU state).
  *
- * Serialized layout, version 4 (version 3 had no checksum, version 2 blocks of 64 steps;
- * both are refused with a message); all integers unsigned little-endian, all doubles
- * IEEE 754 binary64 little-endian:
- *   offset  size  field
- *   0       16    magic "SinsErrorsNative" (no terminator)
- *   16      4     version = 4
- *   20      4     total size in bytes = 476 + 8 (n + n^2)
- *   24      4     phase: the life-cycle code of sins_instance.h, 1 .. 4 (a state is never
- *                 taken in the error phase)
- *   28      4     n: number of model states; 0 exactly when there is no run (phases 1, 2)
- *   32      16    Integer/Boolean parameters as int32: mode, vertical_channel, seed,
- *                 noise_enabled
- *   48      232   the 29 Real parameters, value references 1 .. 29 in order
- *   280     96    the 12 inputs, value references 33 .. 44 in order
- *   376     8     time [s]
- *   384     8     steps taken (uint64)
- *   392     8     position of the normal stream (uint64)
- *   400     48    external sensor errors last applied to the run: gyro x y z [rad/s],
- *                 accel x y z [m/s^2] (bias + noise input, as of the last doStep)
- *   448     8     step size of the running covariance block [s], 0 for none
- *   456     8     step size of the last step [s], 0 for none
- *   464     8     steps taken in the running block (uint64, 0 .. SINS_BLOCK = 128)
- *   472     8n    z, the model states (sins_model.h order)
- *   472+8n  8n^2  origin P0 of the running block (P itself when none runs), row-major;
- *                 with the three fields above it fixes every later P (sins_covariance.h)
- *   size-4  4     CRC-32 (IEEE 802.3, zlib's and Python's binascii.crc32) of bytes
- *                 0 .. size-5
- * Fields 376 .. 471 are zero when there is no run.
+ * Serialized layout, version 5 (version 4 had no truth, version 3 no checksum, version 2
+ * blocks of 64 steps; all are refused with a message); all integers unsigned little-endian,
+ * all doubles IEEE 754 binary64 little-endian; the byte offsets of the header fields are
+ * SINS_STATE_AT_* of sins_interface.h (codegen.state_layout), in this order:
+ *   MAGIC         16    magic "SinsErrorsNative" (no terminator)
+ *   VERSION        4    version = 5
+ *   SIZE           4    total size in bytes = SINS_STATE_HEADER + 8 (n + n^2) + 4
+ *   PHASE          4    phase: the life-cycle code of sins_instance.h, 1 .. 4 (a state is
+ *                       never taken in the error phase)
+ *   N              4    n: number of model states; 0 exactly when there is no run
+ *   INTEGERS            Integer/Boolean parameters as int32, value-reference order
+ *   REALS               Real parameters, value-reference order
+ *   INPUTS              the inputs, value-reference order
+ *   TIME           8    time [s]
+ *   STEPS          8    steps taken (uint64)
+ *   NORMALS        8    position of the normal stream (uint64)
+ *   EXTERNAL      48    external sensor errors last applied to the run: gyro x y z [rad/s],
+ *                       accel x y z [m/s^2] (bias + noise input, as of the last doStep)
+ *   BLOCK_STEP     8    step size of the running covariance block [s], 0 for none
+ *   LAST_STEP      8    step size of the last step [s], 0 for none
+ *   BLOCK_OFFSET   8    steps taken in the running block (uint64, 0 .. SINS_BLOCK = 128)
+ *   TRUTH        112    the truth the model is at (sins_stepper_set_truth; mode 3)
+ *   LAST_TRUTH   112    the model truth of the last step, at which the covariance's block
+ *                       operators are (a block never spans truths)
+ *   HEADER        8n    z, the model states (sins_model.h order)
+ *   HEADER+8n   8n^2    origin P0 of the running block (P itself when none runs), row-major;
+ *                       with the block fields above it fixes every later P (sins_covariance.h)
+ *   size-4         4    CRC-32 (IEEE 802.3, zlib's and Python's binascii.crc32) of bytes
+ *                       0 .. size-5
+ * Fields TIME .. HEADER-1 are zero when there is no run.
  *
  * A blob is refused with a message, and nothing changes, unless: the magic, version, size
  * and checksum are right; the phase is 1 .. 4 and holds a run exactly when it is 3 or 4;
@@ -36,7 +38,9 @@
  * define n, which must match), time finite and >= 0 and 0 exactly when no step was taken,
  * external errors and z finite, step sizes finite and >= 0 (the last one 0 exactly when no
  * step was taken), the block offset 0 .. SINS_BLOCK and non-zero exactly when a block runs
- * (whose step size is then the last one),
+ * (whose step size is then the last one), the truth one the inputs allow and the last
+ * step's the parked truth (modes 1, 2) or an allowed one equal to the truth while a block
+ * runs (mode 3),
  * P0 finite and symmetric with a non-negative diagonal and |P0_ij| <= sqrt(P0_ii P0_jj)
  * (sins_state_check_covariance), and the outputs of the restored run finite. Parameters
  * and inputs of a state without a run, and inputs of any state, may hold any value: they
