@@ -1,5 +1,5 @@
 <?xml version="1.0" encoding="UTF-8"?>
-<fmiModelDescription fmiVersion="2.0" modelName="SinsErrors" guid="{050a1a49-d7fb-589e-8a6f-b77c2af4d17f}" description="Strapdown INS error dynamics (Schuler loop after Matveev, Tula State University; Earth rate; vertical channel): attitude, velocity and position errors from gyro and accelerometer noise and biases, with their predicted 1-sigma envelopes" author="SinsErrors developers" version="0.1.0" license="MIT" generationTool="sinsfmu 0.1.0 (native C99)" generationDateAndTime="2026-12-17T19:02:49Z" variableNamingConvention="structured" numberOfEventIndicators="0">
+<fmiModelDescription fmiVersion="2.0" modelName="SinsErrors" guid="{d9823db4-e9f7-5e06-a99d-da32fa969272}" description="Strapdown INS error dynamics (Schuler loop after Matveev, Tula State University; Earth rate; vertical channel): attitude, velocity and position errors from gyro and accelerometer noise and biases, with their predicted 1-sigma envelopes" author="SinsErrors developers" version="0.1.0" license="MIT" generationTool="sinsfmu 0.1.0 (native C99)" generationDateAndTime="2026-12-17T19:21:16Z" variableNamingConvention="structured" numberOfEventIndicators="0">
   <CoSimulation modelIdentifier="SinsErrors" needsExecutionTool="false" canHandleVariableCommunicationStepSize="true" canInterpolateInputs="false" canBeInstantiatedOnlyOncePerProcess="false" canGetAndSetFMUstate="true" canSerializeFMUstate="true" canNotUseMemoryManagementFunctions="true">
     <SourceFiles>
       <File name="sins_memory.c"/>
@@ -390,13 +390,13 @@
     <ScalarVariable name="attitude_error.down" valueReference="103" description="Attitude error phi, down [rad]" causality="output" variability="continuous">
       <Real unit="rad" displayUnit="deg"/>
     </ScalarVariable>
-    <ScalarVariable name="attitude_error.roll" valueReference="104" description="Roll error, computed minus true (= -phi north) [rad]" causality="output" variability="continuous">
+    <ScalarVariable name="attitude_error.roll" valueReference="104" description="Roll error, computed minus true: -phi north when level and north-facing (modes 1, 2), at the true attitude in mode 3 [rad]" causality="output" variability="continuous">
       <Real unit="rad" displayUnit="deg"/>
     </ScalarVariable>
-    <ScalarVariable name="attitude_error.pitch" valueReference="105" description="Pitch error, computed minus true (= -phi east) [rad]" causality="output" variability="continuous">
+    <ScalarVariable name="attitude_error.pitch" valueReference="105" description="Pitch error, computed minus true: -phi east when level and north-facing (modes 1, 2), at the true attitude in mode 3 [rad]" causality="output" variability="continuous">
       <Real unit="rad" displayUnit="deg"/>
     </ScalarVariable>
-    <ScalarVariable name="attitude_error.heading" valueReference="106" description="Heading error, computed minus true (= -phi down) [rad]" causality="output" variability="continuous">
+    <ScalarVariable name="attitude_error.heading" valueReference="106" description="Heading error, computed minus true: -phi down when level and north-facing (modes 1, 2), at the true attitude in mode 3 [rad]" causality="output" variability="continuous">
       <Real unit="rad" displayUnit="deg"/>
     </ScalarVariable>
     <ScalarVariable name="velocity_error.north" valueReference="107" description="Velocity error, north [m/s]" causality="output" variability="continuous">
@@ -417,22 +417,22 @@
     <ScalarVariable name="position_error.down" valueReference="112" description="Position error, down [m]" causality="output" variability="continuous">
       <Real unit="m"/>
     </ScalarVariable>
-    <ScalarVariable name="gyro.total_error.x" valueReference="113" description="Gyro error now, axis x (north): bias, inputs and bias states, white noise excluded [rad/s]" causality="output" variability="continuous">
+    <ScalarVariable name="gyro.total_error.x" valueReference="113" description="Gyro error now, axis x (north): bias, inputs, bias states and motion-dependent errors, white noise excluded [rad/s]" causality="output" variability="continuous">
       <Real unit="rad/s" displayUnit="deg/h"/>
     </ScalarVariable>
-    <ScalarVariable name="gyro.total_error.y" valueReference="114" description="Gyro error now, axis y (east): bias, inputs and bias states, white noise excluded [rad/s]" causality="output" variability="continuous">
+    <ScalarVariable name="gyro.total_error.y" valueReference="114" description="Gyro error now, axis y (east): bias, inputs, bias states and motion-dependent errors, white noise excluded [rad/s]" causality="output" variability="continuous">
       <Real unit="rad/s" displayUnit="deg/h"/>
     </ScalarVariable>
-    <ScalarVariable name="gyro.total_error.z" valueReference="115" description="Gyro error now, axis z (down): bias, inputs and bias states, white noise excluded [rad/s]" causality="output" variability="continuous">
+    <ScalarVariable name="gyro.total_error.z" valueReference="115" description="Gyro error now, axis z (down): bias, inputs, bias states and motion-dependent errors, white noise excluded [rad/s]" causality="output" variability="continuous">
       <Real unit="rad/s" displayUnit="deg/h"/>
     </ScalarVariable>
-    <ScalarVariable name="accel.total_error.x" valueReference="116" description="Accelerometer error now, axis x (north): bias, inputs and bias states, white noise excluded [m/s2]" causality="output" variability="continuous">
+    <ScalarVariable name="accel.total_error.x" valueReference="116" description="Accelerometer error now, axis x (north): bias, inputs, bias states and motion-dependent errors, white noise excluded [m/s2]" causality="output" variability="continuous">
       <Real unit="m/s2" displayUnit="ug"/>
     </ScalarVariable>
-    <ScalarVariable name="accel.total_error.y" valueReference="117" description="Accelerometer error now, axis y (east): bias, inputs and bias states, white noise excluded [m/s2]" causality="output" variability="continuous">
+    <ScalarVariable name="accel.total_error.y" valueReference="117" description="Accelerometer error now, axis y (east): bias, inputs, bias states and motion-dependent errors, white noise excluded [m/s2]" causality="output" variability="continuous">
       <Real unit="m/s2" displayUnit="ug"/>
     </ScalarVariable>
-    <ScalarVariable name="accel.total_error.z" valueReference="118" description="Accelerometer error now, axis z (down): bias, inputs and bias states, white noise excluded [m/s2]" causality="output" variability="continuous">
+    <ScalarVariable name="accel.total_error.z" valueReference="118" description="Accelerometer error now, axis z (down): bias, inputs, bias states and motion-dependent errors, white noise excluded [m/s2]" causality="output" variability="continuous">
       <Real unit="m/s2" displayUnit="ug"/>
     </ScalarVariable>
     <ScalarVariable name="position_error.horizontal" valueReference="119" description="Horizontal position error sqrt(north^2 + east^2) [m]" causality="output" variability="continuous">
@@ -502,35 +502,35 @@
       <Unknown index="130" dependencies=""/>
     </Outputs>
     <InitialUnknowns>
-      <Unknown index="102" dependencies="50"/>
-      <Unknown index="103" dependencies="51"/>
-      <Unknown index="104" dependencies="52"/>
-      <Unknown index="105" dependencies="50"/>
-      <Unknown index="106" dependencies="51"/>
-      <Unknown index="107" dependencies="52"/>
-      <Unknown index="108" dependencies="53"/>
-      <Unknown index="109" dependencies="54"/>
-      <Unknown index="110" dependencies="55 73"/>
-      <Unknown index="111" dependencies="56"/>
-      <Unknown index="112" dependencies="57"/>
-      <Unknown index="113" dependencies="58 73"/>
-      <Unknown index="114" dependencies="3 4 7 32 74 75 76 79"/>
-      <Unknown index="115" dependencies="3 4 8 32 74 75 77 80"/>
-      <Unknown index="116" dependencies="3 4 9 32 74 75 78 81"/>
-      <Unknown index="117" dependencies="3 4 32 33 36 74 75 82 85"/>
-      <Unknown index="118" dependencies="3 4 32 33 37 74 75 83 86"/>
-      <Unknown index="119" dependencies="3 4 32 33 38 74 75 84 87"/>
-      <Unknown index="120" dependencies="56 57"/>
-      <Unknown index="121" dependencies=""/>
-      <Unknown index="122" dependencies=""/>
-      <Unknown index="123" dependencies=""/>
-      <Unknown index="124" dependencies=""/>
-      <Unknown index="125" dependencies=""/>
-      <Unknown index="126" dependencies=""/>
-      <Unknown index="127" dependencies=""/>
-      <Unknown index="128" dependencies=""/>
-      <Unknown index="129" dependencies=""/>
-      <Unknown index="130" dependencies=""/>
+      <Unknown index="102" dependencies="3 4 13 20 30 32 33 42 49 50 59 74 75"/>
+      <Unknown index="103" dependencies="3 4 13 20 30 32 33 42 49 51 59 60 74 75"/>
+      <Unknown index="104" dependencies="3 4 13 20 30 32 33 42 49 52 59 60 61 74 75"/>
+      <Unknown index="105" dependencies="1 3 4 13 20 30 32 33 42 49 50 51 59 60 74 75 94 95"/>
+      <Unknown index="106" dependencies="1 3 4 13 20 30 32 33 42 49 50 51 59 60 74 75 95"/>
+      <Unknown index="107" dependencies="1 3 4 13 20 30 32 33 42 49 50 51 52 59 60 61 74 75 94 95"/>
+      <Unknown index="108" dependencies="3 4 13 20 30 32 33 42 49 53 59 60 61 62 74 75"/>
+      <Unknown index="109" dependencies="3 4 13 20 30 32 33 42 49 54 59 60 61 62 63 74 75"/>
+      <Unknown index="110" dependencies="3 4 13 20 30 32 33 42 49 55 59 60 61 62 63 64 73 74 75"/>
+      <Unknown index="111" dependencies="3 4 13 20 30 32 33 42 49 56 59 60 61 62 63 64 65 73 74 75"/>
+      <Unknown index="112" dependencies="3 4 13 20 30 32 33 42 49 57 59 60 61 62 63 64 65 66 73 74 75"/>
+      <Unknown index="113" dependencies="3 4 13 20 30 32 33 42 49 58 59 60 61 62 63 64 65 66 67 73 74 75"/>
+      <Unknown index="114" dependencies="1 3 4 7 10 13 14 15 20 21 22 23 30 32 33 42 49 68 69 71 72 74 75 76 79 96 97 98 99 100 101"/>
+      <Unknown index="115" dependencies="1 3 4 8 11 13 16 17 20 24 25 26 30 32 33 42 49 68 69 71 72 74 75 77 80 96 97 98 99 100 101"/>
+      <Unknown index="116" dependencies="1 3 4 9 12 13 18 19 20 27 28 29 30 32 33 42 49 68 69 71 72 74 75 78 81 96 97 98 99 100 101"/>
+      <Unknown index="117" dependencies="1 3 4 13 20 32 33 36 39 42 43 44 49 68 69 72 74 75 82 85 96 97 98"/>
+      <Unknown index="118" dependencies="1 3 4 13 20 32 33 37 40 42 45 46 49 68 69 72 74 75 83 86 96 97 98"/>
+      <Unknown index="119" dependencies="1 3 4 13 20 32 33 38 41 42 47 48 49 68 69 72 74 75 84 87 96 97 98"/>
+      <Unknown index="120" dependencies="3 4 13 20 30 32 33 42 49 56 57 59 60 61 62 63 64 65 66 73 74 75"/>
+      <Unknown index="121" dependencies="59"/>
+      <Unknown index="122" dependencies="60"/>
+      <Unknown index="123" dependencies="61"/>
+      <Unknown index="124" dependencies="62"/>
+      <Unknown index="125" dependencies="63"/>
+      <Unknown index="126" dependencies="64 73"/>
+      <Unknown index="127" dependencies="65"/>
+      <Unknown index="128" dependencies="66"/>
+      <Unknown index="129" dependencies="67 73"/>
+      <Unknown index="130" dependencies="65 66"/>
     </InitialUnknowns>
   </ModelStructure>
 </fmiModelDescription>

@@ -1,5 +1,5 @@
 <?xml version="1.0" encoding="UTF-8"?>
-<fmiModelDescription fmiVersion="3.0" modelName="SinsErrors" instantiationToken="{944d3ebe-dac4-5ae5-9d9b-bb6f501ee22f}" description="Strapdown INS error dynamics (Schuler loop after Matveev, Tula State University; Earth rate; vertical channel): attitude, velocity and position errors from gyro and accelerometer noise and biases, with their predicted 1-sigma envelopes" author="SinsErrors developers" version="0.1.0" license="MIT" generationTool="sinsfmu 0.1.0 (native C99)" generationDateAndTime="2026-12-17T19:02:53Z" variableNamingConvention="structured">
+<fmiModelDescription fmiVersion="3.0" modelName="SinsErrors" instantiationToken="{499398f5-0777-5df1-a45c-cf0bca188788}" description="Strapdown INS error dynamics (Schuler loop after Matveev, Tula State University; Earth rate; vertical channel): attitude, velocity and position errors from gyro and accelerometer noise and biases, with their predicted 1-sigma envelopes" author="SinsErrors developers" version="0.1.0" license="MIT" generationTool="sinsfmu 0.1.0 (native C99)" generationDateAndTime="2026-12-17T19:21:22Z" variableNamingConvention="structured">
   <CoSimulation modelIdentifier="SinsErrors" needsExecutionTool="false" canBeInstantiatedOnlyOncePerProcess="false" canGetAndSetFMUState="true" canSerializeFMUState="true" canHandleVariableCommunicationStepSize="true" hasEventMode="false"/>
   <UnitDefinitions>
     <Unit name="rad">
@@ -166,21 +166,21 @@
     <Float64 name="attitude_error.north" valueReference="101" description="Attitude error phi, north [rad]" causality="output" variability="continuous" unit="rad" displayUnit="deg"/>
     <Float64 name="attitude_error.east" valueReference="102" description="Attitude error phi, east [rad]" causality="output" variability="continuous" unit="rad" displayUnit="deg"/>
     <Float64 name="attitude_error.down" valueReference="103" description="Attitude error phi, down [rad]" causality="output" variability="continuous" unit="rad" displayUnit="deg"/>
-    <Float64 name="attitude_error.roll" valueReference="104" description="Roll error, computed minus true (= -phi north) [rad]" causality="output" variability="continuous" unit="rad" displayUnit="deg"/>
-    <Float64 name="attitude_error.pitch" valueReference="105" description="Pitch error, computed minus true (= -phi east) [rad]" causality="output" variability="continuous" unit="rad" displayUnit="deg"/>
-    <Float64 name="attitude_error.heading" valueReference="106" description="Heading error, computed minus true (= -phi down) [rad]" causality="output" variability="continuous" unit="rad" displayUnit="deg"/>
+    <Float64 name="attitude_error.roll" valueReference="104" description="Roll error, computed minus true: -phi north when level and north-facing (modes 1, 2), at the true attitude in mode 3 [rad]" causality="output" variability="continuous" unit="rad" displayUnit="deg"/>
+    <Float64 name="attitude_error.pitch" valueReference="105" description="Pitch error, computed minus true: -phi east when level and north-facing (modes 1, 2), at the true attitude in mode 3 [rad]" causality="output" variability="continuous" unit="rad" displayUnit="deg"/>
+    <Float64 name="attitude_error.heading" valueReference="106" description="Heading error, computed minus true: -phi down when level and north-facing (modes 1, 2), at the true attitude in mode 3 [rad]" causality="output" variability="continuous" unit="rad" displayUnit="deg"/>
     <Float64 name="velocity_error.north" valueReference="107" description="Velocity error, north [m/s]" causality="output" variability="continuous" unit="m/s"/>
     <Float64 name="velocity_error.east" valueReference="108" description="Velocity error, east [m/s]" causality="output" variability="continuous" unit="m/s"/>
     <Float64 name="velocity_error.down" valueReference="109" description="Velocity error, down [m/s]" causality="output" variability="continuous" unit="m/s"/>
     <Float64 name="position_error.north" valueReference="110" description="Position error, north [m]" causality="output" variability="continuous" unit="m"/>
     <Float64 name="position_error.east" valueReference="111" description="Position error, east [m]" causality="output" variability="continuous" unit="m"/>
     <Float64 name="position_error.down" valueReference="112" description="Position error, down [m]" causality="output" variability="continuous" unit="m"/>
-    <Float64 name="gyro.total_error.x" valueReference="113" description="Gyro error now, axis x (north): bias, inputs and bias states, white noise excluded [rad/s]" causality="output" variability="continuous" unit="rad/s" displayUnit="deg/h"/>
-    <Float64 name="gyro.total_error.y" valueReference="114" description="Gyro error now, axis y (east): bias, inputs and bias states, white noise excluded [rad/s]" causality="output" variability="continuous" unit="rad/s" displayUnit="deg/h"/>
-    <Float64 name="gyro.total_error.z" valueReference="115" description="Gyro error now, axis z (down): bias, inputs and bias states, white noise excluded [rad/s]" causality="output" variability="continuous" unit="rad/s" displayUnit="deg/h"/>
-    <Float64 name="accel.total_error.x" valueReference="116" description="Accelerometer error now, axis x (north): bias, inputs and bias states, white noise excluded [m/s2]" causality="output" variability="continuous" unit="m/s2" displayUnit="ug"/>
-    <Float64 name="accel.total_error.y" valueReference="117" description="Accelerometer error now, axis y (east): bias, inputs and bias states, white noise excluded [m/s2]" causality="output" variability="continuous" unit="m/s2" displayUnit="ug"/>
-    <Float64 name="accel.total_error.z" valueReference="118" description="Accelerometer error now, axis z (down): bias, inputs and bias states, white noise excluded [m/s2]" causality="output" variability="continuous" unit="m/s2" displayUnit="ug"/>
+    <Float64 name="gyro.total_error.x" valueReference="113" description="Gyro error now, axis x (north): bias, inputs, bias states and motion-dependent errors, white noise excluded [rad/s]" causality="output" variability="continuous" unit="rad/s" displayUnit="deg/h"/>
+    <Float64 name="gyro.total_error.y" valueReference="114" description="Gyro error now, axis y (east): bias, inputs, bias states and motion-dependent errors, white noise excluded [rad/s]" causality="output" variability="continuous" unit="rad/s" displayUnit="deg/h"/>
+    <Float64 name="gyro.total_error.z" valueReference="115" description="Gyro error now, axis z (down): bias, inputs, bias states and motion-dependent errors, white noise excluded [rad/s]" causality="output" variability="continuous" unit="rad/s" displayUnit="deg/h"/>
+    <Float64 name="accel.total_error.x" valueReference="116" description="Accelerometer error now, axis x (north): bias, inputs, bias states and motion-dependent errors, white noise excluded [m/s2]" causality="output" variability="continuous" unit="m/s2" displayUnit="ug"/>
+    <Float64 name="accel.total_error.y" valueReference="117" description="Accelerometer error now, axis y (east): bias, inputs, bias states and motion-dependent errors, white noise excluded [m/s2]" causality="output" variability="continuous" unit="m/s2" displayUnit="ug"/>
+    <Float64 name="accel.total_error.z" valueReference="118" description="Accelerometer error now, axis z (down): bias, inputs, bias states and motion-dependent errors, white noise excluded [m/s2]" causality="output" variability="continuous" unit="m/s2" displayUnit="ug"/>
     <Float64 name="position_error.horizontal" valueReference="119" description="Horizontal position error sqrt(north^2 + east^2) [m]" causality="output" variability="continuous" unit="m"/>
     <Float64 name="sigma.attitude.north" valueReference="120" description="Predicted 1-sigma of the attitude error, north [rad]" causality="output" variability="continuous" unit="rad" displayUnit="deg"/>
     <Float64 name="sigma.attitude.east" valueReference="121" description="Predicted 1-sigma of the attitude error, east [rad]" causality="output" variability="continuous" unit="rad" displayUnit="deg"/>
@@ -223,34 +223,34 @@
     <Output valueReference="127" dependencies=""/>
     <Output valueReference="128" dependencies=""/>
     <Output valueReference="129" dependencies=""/>
-    <InitialUnknown valueReference="101" dependencies="49"/>
-    <InitialUnknown valueReference="102" dependencies="50"/>
-    <InitialUnknown valueReference="103" dependencies="51"/>
-    <InitialUnknown valueReference="104" dependencies="49"/>
-    <InitialUnknown valueReference="105" dependencies="50"/>
-    <InitialUnknown valueReference="106" dependencies="51"/>
-    <InitialUnknown valueReference="107" dependencies="52"/>
-    <InitialUnknown valueReference="108" dependencies="53"/>
-    <InitialUnknown valueReference="109" dependencies="54 72"/>
-    <InitialUnknown valueReference="110" dependencies="55"/>
-    <InitialUnknown valueReference="111" dependencies="56"/>
-    <InitialUnknown valueReference="112" dependencies="57 72"/>
-    <InitialUnknown valueReference="113" dependencies="2 3 6 31 73 74 75 78"/>
-    <InitialUnknown valueReference="114" dependencies="2 3 7 31 73 74 76 79"/>
-    <InitialUnknown valueReference="115" dependencies="2 3 8 31 73 74 77 80"/>
-    <InitialUnknown valueReference="116" dependencies="2 3 31 32 35 73 74 81 84"/>
-    <InitialUnknown valueReference="117" dependencies="2 3 31 32 36 73 74 82 85"/>
-    <InitialUnknown valueReference="118" dependencies="2 3 31 32 37 73 74 83 86"/>
-    <InitialUnknown valueReference="119" dependencies="55 56"/>
-    <InitialUnknown valueReference="120" dependencies=""/>
-    <InitialUnknown valueReference="121" dependencies=""/>
-    <InitialUnknown valueReference="122" dependencies=""/>
-    <InitialUnknown valueReference="123" dependencies=""/>
-    <InitialUnknown valueReference="124" dependencies=""/>
-    <InitialUnknown valueReference="125" dependencies=""/>
-    <InitialUnknown valueReference="126" dependencies=""/>
-    <InitialUnknown valueReference="127" dependencies=""/>
-    <InitialUnknown valueReference="128" dependencies=""/>
-    <InitialUnknown valueReference="129" dependencies=""/>
+    <InitialUnknown valueReference="101" dependencies="2 3 12 19 29 31 32 41 48 49 58 73 74"/>
+    <InitialUnknown valueReference="102" dependencies="2 3 12 19 29 31 32 41 48 50 58 59 73 74"/>
+    <InitialUnknown valueReference="103" dependencies="2 3 12 19 29 31 32 41 48 51 58 59 60 73 74"/>
+    <InitialUnknown valueReference="104" dependencies="0 2 3 12 19 29 31 32 41 48 49 50 58 59 73 74 93 94"/>
+    <InitialUnknown valueReference="105" dependencies="0 2 3 12 19 29 31 32 41 48 49 50 58 59 73 74 94"/>
+    <InitialUnknown valueReference="106" dependencies="0 2 3 12 19 29 31 32 41 48 49 50 51 58 59 60 73 74 93 94"/>
+    <InitialUnknown valueReference="107" dependencies="2 3 12 19 29 31 32 41 48 52 58 59 60 61 73 74"/>
+    <InitialUnknown valueReference="108" dependencies="2 3 12 19 29 31 32 41 48 53 58 59 60 61 62 73 74"/>
+    <InitialUnknown valueReference="109" dependencies="2 3 12 19 29 31 32 41 48 54 58 59 60 61 62 63 72 73 74"/>
+    <InitialUnknown valueReference="110" dependencies="2 3 12 19 29 31 32 41 48 55 58 59 60 61 62 63 64 72 73 74"/>
+    <InitialUnknown valueReference="111" dependencies="2 3 12 19 29 31 32 41 48 56 58 59 60 61 62 63 64 65 72 73 74"/>
+    <InitialUnknown valueReference="112" dependencies="2 3 12 19 29 31 32 41 48 57 58 59 60 61 62 63 64 65 66 72 73 74"/>
+    <InitialUnknown valueReference="113" dependencies="0 2 3 6 9 12 13 14 19 20 21 22 29 31 32 41 48 67 68 70 71 73 74 75 78 95 96 97 98 99 100"/>
+    <InitialUnknown valueReference="114" dependencies="0 2 3 7 10 12 15 16 19 23 24 25 29 31 32 41 48 67 68 70 71 73 74 76 79 95 96 97 98 99 100"/>
+    <InitialUnknown valueReference="115" dependencies="0 2 3 8 11 12 17 18 19 26 27 28 29 31 32 41 48 67 68 70 71 73 74 77 80 95 96 97 98 99 100"/>
+    <InitialUnknown valueReference="116" dependencies="0 2 3 12 19 31 32 35 38 41 42 43 48 67 68 71 73 74 81 84 95 96 97"/>
+    <InitialUnknown valueReference="117" dependencies="0 2 3 12 19 31 32 36 39 41 44 45 48 67 68 71 73 74 82 85 95 96 97"/>
+    <InitialUnknown valueReference="118" dependencies="0 2 3 12 19 31 32 37 40 41 46 47 48 67 68 71 73 74 83 86 95 96 97"/>
+    <InitialUnknown valueReference="119" dependencies="2 3 12 19 29 31 32 41 48 55 56 58 59 60 61 62 63 64 65 72 73 74"/>
+    <InitialUnknown valueReference="120" dependencies="58"/>
+    <InitialUnknown valueReference="121" dependencies="59"/>
+    <InitialUnknown valueReference="122" dependencies="60"/>
+    <InitialUnknown valueReference="123" dependencies="61"/>
+    <InitialUnknown valueReference="124" dependencies="62"/>
+    <InitialUnknown valueReference="125" dependencies="63 72"/>
+    <InitialUnknown valueReference="126" dependencies="64"/>
+    <InitialUnknown valueReference="127" dependencies="65"/>
+    <InitialUnknown valueReference="128" dependencies="66 72"/>
+    <InitialUnknown valueReference="129" dependencies="64 65"/>
   </ModelStructure>
 </fmiModelDescription>

@@ -205,8 +205,8 @@ enum {
 
 /* Identities of the native FMUs: name-based UUIDs of the interface above, so a
  * changed interface never passes for the old one (codegen.interface_guid). */
-#define SINS_FMI2_GUID "{050a1a49-d7fb-589e-8a6f-b77c2af4d17f}"
-#define SINS_FMI3_TOKEN "{944d3ebe-dac4-5ae5-9d9b-bb6f501ee22f}"
+#define SINS_FMI2_GUID "{d9823db4-e9f7-5e06-a99d-da32fa969272}"
+#define SINS_FMI3_TOKEN "{499398f5-0777-5df1-a45c-cf0bca188788}"
 
 /* Serialized FMU state: byte offset of each header field (codegen.state_layout). */
 #define SINS_STATE_AT_MAGIC 0u /* 16 bytes: magic "SinsErrorsNative" (no terminator) */
