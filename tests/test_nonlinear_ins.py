@@ -1,6 +1,61 @@
-"""The linear error model (mode 3) against the nonlinear strapdown INS of tests/strapdown.py.
+"""The linear error model (mode 3, the library Stepper) agrees with the nonlinear strapdown
+INS of tests/strapdown.py driven by the same truth with the same sensor errors: every one
+of the nine errors (phi NED, dv NED, dp NED) within 2 % of that error's peak over 1 h, for
+every error case on every trajectory.
 
-DRAFT
+Trajectories (sphere, the FMU's default Earth, 55 deg N, 1 h, generated at 10 Hz):
+parked (heading 30 deg); straight and level at 250 m/s heading 45 deg; a 3 deg/s
+coordinated turn (bank 53 deg, 5 s ramps) through 360 deg, then straight and level to 1 h
+(going straight, not turning on: 30 turns of ZOH lag would need fine steps for the whole
+hour); a 5 deg climb for 600 s (to about 10 km) at 200 m/s, then level; a car built with
+from_segments (not the 9 min car.csv repeated): three 6-min drives of car.csv's
+manoeuvres (accelerations, two 90 deg flat turns at 10 deg/s, a stop) with 13 min parked
+after each.
+
+Error cases, each on its own, then all together (sizes where the linearisation holds):
+gyro bias 1e-7 rad/s (0.02 deg/h), accelerometer bias 1e-4 m/s^2, scale factors 1e-4,
+gyro misalignment 1e-4 rad, accelerometer misalignment 1e-5 rad (x g = 1e-4 m/s^2), gyro
+g-sensitivity 1e-8 rad/s per m/s^2, initial attitude 1e-4 rad; every axis / element set,
+different values. The suggested 1e-6 rad/s gyro bias (and 1e-6 g-sensitivity, 1e-4 accel
+misalignment, which act like biases of 1e-5 rad/s and 1e-3 m/s^2) gives 32 km of position
+error parked and differences of 3.2 % (parked dv_N), 3.8 % (g-sensitivity, dv_D), 2.0 %
+(accel misalignment, dv_D): second order, they scale with the error size (measured: x0.1
+-> 0.33 %, x10 -> 24 %), so not a model error; the same holds for the largest difference
+left, the climb's gyro bias dv_D (0.14 % / 1.4 % / 12 % at x0.1 / x1 / x10).
+
+Vertical channel: ``vertical_channel`` = 0 against the reference's 'integrate' (gravity
+at the true height): all nine errors stay comparable; the vertical ones grow as
+polynomials (an accelerometer z error of 1e-4 g gives 6 km in 1 h), where the inertial
+channel (1) would grow as cosh(sqrt(2 g / R) t), x600 in 1 h, its errors leaving the
+linear range; 'aided' (2) would leave dv_D, dp_D out of the comparison.
+
+Driving: the reference takes RK4 steps with exact readings ('midpoint' scheme) of 0.2 s
+where the vehicle manoeuvres (all 10 Hz samples kept in every 1 s window where the truth
+changes), of 2 s on steady legs (samples 1 s apart), all cases in one batch. The stepper
+holds the truth at each step's start (as the FMU's master does, ``Trajectory.index_at``
+as in ``held_samples``): 0.1 s steps in every 1 s window where the truth changes, one
+10 s step per steady 10 s window; compared every 10 s. The ZOH error is first order in the
+step, about turn rate x step / 2 of the errors the turning drives: measured 1 s steps in
+manoeuvres: 2.6 % (turn, gyro scale factor), 5.5 % (car, accelerometer scale factor) --
+beyond the bound, so 0.1 s (0.26 %, 0.19 %); the test checks it: doubling the fine step
+moves the turn's all-case errors by 0.18 % of their peaks. Each truth sample costs the
+stepper one discretisation (about 1.5 ms), which is what limits the fine-stepped time;
+the runs go two processes at a time (the file: 64 s measured on a 2-core machine
+shared with other work, where the two processes got one core between them).
+
+Measured largest relative difference over the nine errors (max |linear - nonlinear| /
+max |nonlinear|), per trajectory and case:
+
+    case                parked   level    turn     climb    car
+    gyro_bias           3.3e-3   1.5e-3   2.4e-3   1.4e-2   8.3e-4
+    accel_bias          2.6e-4   2.9e-4   5.0e-4   2.5e-4   2.4e-4
+    gyro_scale_factor   1.4e-4   2.2e-4   2.6e-3   1.4e-4   2.8e-3
+    accel_scale_factor  8.9e-4   4.6e-4   6.7e-4   5.0e-4   1.9e-3
+    gyro_misalignment   6.3e-5   2.5e-3   2.5e-3   3.3e-4   5.8e-3
+    accel_misalignment  2.0e-3   3.3e-4   4.0e-4   1.5e-4   2.2e-3
+    gyro_g_sensitivity  3.6e-3   4.3e-3   6.9e-3   1.2e-3   6.1e-4
+    initial_attitude    1.0e-3   6.8e-4   8.6e-4   6.8e-4   1.0e-3
+    all                 1.1e-3   1.0e-3   1.8e-3   7.9e-4   4.0e-3
 """
 
 from __future__ import annotations
@@ -103,7 +158,9 @@ def _axes(group: str, values: tuple[float, float, float]) -> dict[str, float]:
 
 
 def _pairs(group: str, values: tuple[float, ...]) -> dict[str, float]:
-    return {f"{group}.{p}": v for p, v in zip(("xy", "xz", "yx", "yz", "zx", "zy"), values, strict=True)}
+    return {
+        f"{group}.{p}": v for p, v in zip(("xy", "xz", "yx", "yz", "zx", "zy"), values, strict=True)
+    }
 
 
 def _matrix(group: str, values: tuple[float, ...]) -> dict[str, float]:
@@ -143,7 +200,9 @@ def error_case(values: dict[str, float]) -> ErrorCase:
         return [values.get(f"{group}.{a}", 0.0) for a in "xyz"]
 
     def matrix(group: str) -> list[list[float]]:
-        return [[values.get(f"{group}.{i}{j}", 0.0) if i != j else 0.0 for j in "xyz"] for i in "xyz"]
+        return [
+            [values.get(f"{group}.{i}{j}", 0.0) if i != j else 0.0 for j in "xyz"] for i in "xyz"
+        ]
 
     def full(group: str) -> list[list[float]]:
         return [[values.get(f"{group}.{i}{j}", 0.0) for j in "xyz"] for i in "xyz"]
@@ -293,6 +352,9 @@ def replan(p: Plan, fine: float) -> Plan:
 
 
 def run_all(jobs: list[tuple]) -> list[np.ndarray]:
+    """The jobs' results, two processes at a time where processes can fork."""
+    if "fork" not in multiprocessing.get_all_start_methods():
+        return [_job(job) for job in jobs]
     context = multiprocessing.get_context("fork")
     with context.Pool(2) as pool:
         return pool.map(_job, jobs, chunksize=1)
@@ -329,7 +391,7 @@ def comparison() -> dict[str, dict[str, np.ndarray]]:
             out[name][case] = relative_difference(linear, ref[c])
             if (name, case) == ZOH_CHECK:
                 coarse = results[len(jobs) - 1]
-                out["zoh"] = {"error": relative_difference(coarse, linear) / 1.0}
+                out["zoh"] = {"error": relative_difference(coarse, linear)}
     return out
 
 
