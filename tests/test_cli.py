@@ -247,7 +247,7 @@ def test_progress_callback_gives_the_same_result(
         ("latitude=55m", ["not compatible", "deg"]),
         ("gyro.arw=-1deg/sqrt(h)", ["gyro.arw must be a finite number in [0, "]),
         ("gyro.markov_bias_time=0", ["gyro.markov_bias_time must be a finite number in [1, "]),
-        ("mode=3", ["mode must be one of"]),
+        ("mode=4", ["mode must be one of", "3 = moving"]),
         ("mode=fast", ["mode takes a whole number", "earth_rate"]),
         ("sigma.attitude.north=1", ["is an output"]),
         ("gyro.arw", ["NAME=VALUE"]),

@@ -22,6 +22,7 @@ from typing import Any
 import numpy as np
 import pytest
 
+from sinsfmu.fmu_state import STATE_VERSION
 from sinsfmu.params import SinsParameters
 from sinsfmu.sinserrors_slave import SinsErrors
 from sinsfmu.stepper import Stepper
@@ -38,7 +39,7 @@ STEPS_BEFORE = 70  # past one covariance block: origin, offset and block_step al
 OUTPUT_NAMES = {v.name for v in OUTPUTS}
 
 
-def frame(body: bytes, version: int = 2) -> bytes:
+def frame(body: bytes, version: int = STATE_VERSION) -> bytes:
     """A blob as documented: magic, version, length, CRC-32, payload."""
     return MAGIC + struct.pack("<III", version, len(body), binascii.crc32(body)) + body
 
@@ -102,7 +103,7 @@ def test_the_blob_is_framed_as_documented(saved: tuple[bytes, Any]) -> None:
     blob, _ = saved
     version, length, crc = struct.unpack_from("<III", blob, len(MAGIC))
     body = blob[len(MAGIC) + 12 :]
-    assert (version, length, crc) == (2, len(body), binascii.crc32(body))
+    assert (version, length, crc) == (STATE_VERSION, len(body), binascii.crc32(body))
     payload = json.loads(body)
     assert payload["format"] == "SinsErrors" and payload["phase"] == "StepComplete"
     assert payload["stepper"]["covariance"]["offset"] > 0
@@ -270,7 +271,7 @@ EDITS = [
     pytest.param(_set(("parameters", "seed"), 1.5), "parameter seed", id="float-seed"),
     pytest.param(_set(("parameters", "gyro.arw"), -1.0), "gyro.arw", id="bad-parameter"),
     pytest.param(_set(("parameters", "noise_enabled"), 1), "noise_enabled", id="int-boolean"),
-    pytest.param(_set(("inputs",), [0.0] * 11), "inputs", id="short-inputs"),
+    pytest.param(_set(("inputs",), [0.0] * 25), "inputs", id="short-inputs"),
     pytest.param(_set(("failure",), 5), "failure", id="failure-not-text"),
     pytest.param(_set(("extra",), 1), "keys", id="extra-key"),
     pytest.param(_edit(lambda p: p.pop("inputs")), "keys", id="missing-key"),
@@ -295,12 +296,13 @@ def test_a_consistent_looking_but_invalid_state_is_refused_by_name(
     ("blob", "words"),
     [
         (MAGIC + b'{"format": "SinsErrors", "version": 1}', "format version 1"),
-        (frame(b"{}", version=3), "unsupported state version 3"),
+        (frame(b"{}", version=2), "unsupported state version 2"),
+        (frame(b"{}", version=4), "unsupported state version 4"),
         (frame(b'{"format": "SinsErrors", "format": "SinsErrors"}'), "repeats a key"),
         (frame(b"[1, 2]"), "not a JSON object"),
         (MAGIC + b"\x02\x00", "truncated header"),
     ],
-    ids=["version-1", "version-3", "duplicate-key", "not-an-object", "short-header"],
+    ids=["version-1", "version-2", "version-4", "duplicate-key", "not-an-object", "short-header"],
 )
 def test_foreign_frames_are_refused_by_name(target: SinsErrors, blob: bytes, words: str) -> None:
     assert not restore(target, blob)

@@ -27,8 +27,11 @@ CASES = [
 STEPS = (0.01, 1.0, 10.0, 100.0)
 
 
-def test_the_extreme_cases_are_the_212_of_the_issue() -> None:
-    assert len(CASES) == 212
+def test_every_number_parameter_meets_every_extreme() -> None:
+    """212 cases in 0.1.0's 33 parameters; 502 with mode 3's (71 Reals x 7, 4 Integers x 3)."""
+    numbers = [s for s in PARAMETER_SPECS if s.type != "Boolean"]
+    assert {name for name, _ in CASES} == {s.name for s in numbers}
+    assert len(CASES) == 502
 
 
 def _run_extremes(fmu: Path) -> dict[str, int]:
@@ -63,13 +66,13 @@ def _run_extremes(fmu: Path) -> dict[str, int]:
 
 def test_python_fmu_refuses_or_runs_finite_every_extreme(fmu_path: Path) -> None:
     counts = _run_extremes(fmu_path)
-    assert counts["refused"] + counts["ran"] == 212
+    assert counts["refused"] + counts["ran"] == len(CASES)
     assert counts["ran"] > 20  # 0 and 1e-300 are inside many ranges: those must run
 
 
 def test_native_fmu_refuses_or_runs_finite_every_extreme(native_fmi2_path: Path) -> None:
     counts = _run_extremes(native_fmi2_path)
-    assert counts["refused"] + counts["ran"] == 212
+    assert counts["refused"] + counts["ran"] == len(CASES)
     assert counts["ran"] > 20
 
 
