@@ -158,11 +158,18 @@ def _balance(a: NDArray[np.float64]) -> tuple[NDArray[np.float64], NDArray[np.fl
     absb = np.abs(b)
     diag = np.diagonal(absb).copy()
     exps = [0] * n
+    # Scaling keeps the zero pattern, so an index whose off-diagonal row or column is all
+    # zero (c or r = 0) never changes: skip it once instead of summing it every sweep
+    # (half the indices of a mode-3 model: random constants and inputs have zero rows).
+    off = absb.copy()
+    np.fill_diagonal(off, 0.0)
+    candidates = np.flatnonzero(off.any(axis=0) & off.any(axis=1)).tolist()
+    total_of = np.add.reduce  # what ndarray.sum calls, without its wrapper's overhead
     for _ in range(_BAL_MAX_SWEEPS):
         changed = False
-        for i in range(n):
-            c = float(absb[:, i].sum()) - float(diag[i])
-            r = float(absb[i, :].sum()) - float(diag[i])
+        for i in candidates:
+            c = float(total_of(absb[:, i])) - float(diag[i])
+            r = float(total_of(absb[i, :])) - float(diag[i])
             if c == 0.0 or r == 0.0:
                 continue
             total = c + r
