@@ -322,7 +322,7 @@ def source_text() -> str:
     names = [f"    {_c_string(v.name)}," for v in VARIABLES]
     targets = ", ".join(str(v.target) for v in INPUTS)
     truth_index = ", ".join(str(v.truth_index) for v in INPUTS)
-    starts = ", ".join(_c_double(float(v.start)) for v in INPUTS)
+    starts = ", ".join(_c_double(float(v.start or 0.0)) for v in INPUTS)
     by_name = {v.name: vr for vr, v in enumerate(VARIABLES)}
     truths = [
         f"    {{{by_name[t.name]}, {_c_double(t.low)}, {_c_double(t.high)}, "
