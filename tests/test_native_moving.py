@@ -69,6 +69,8 @@ CASES: dict[str, dict[str, Any]] = {
     "sphere-inertial": {**EVERY_SOURCE, "vertical_channel": 1},
     "wgs84": {**EVERY_SOURCE, "earth.model": 1, "vertical_channel": 0},
     "wgs84-aided": {**EVERY_SOURCE, "earth.model": 1, "vertical_channel": 2},
+    # mode 2 on WGS-84 is the moving model at the parked truth (the truth inputs ignored)
+    "earth-rate-wgs84": {**EVERY_SOURCE, "mode": 2, "earth.model": 1, "vertical_channel": 1},
 }
 
 
