@@ -209,6 +209,14 @@ class Structure:
     initial_sigma: np.ndarray
     known_motion: tuple[np.ndarray, np.ndarray, np.ndarray]
     earth: EarthModel
+    gain_rows: np.ndarray
+    """Per sensor state: its row of ``error_gain`` (gyro x y z = 0 1 2, accel = 3 4 5)."""
+    gain_sensed: np.ndarray
+    """Per sensor state: what it multiplies, an index into ``[1, w_ib^b, f^b]`` (7 values)."""
+    decay: np.ndarray
+    """Per sensor state: its decay rate [1/s]."""
+    drive: np.ndarray
+    """The noise columns that drive sensor states (n x k), which no truth changes."""
 
 
 def structure(params: SinsParameters) -> Structure:
@@ -238,6 +246,11 @@ def structure(params: SinsParameters) -> Structure:
     initial_sigma[:n_err] = np.array(nav_sigma, dtype=float)[kept]
     initial_sigma[n_err:] = [s.initial_sigma for s in states]
     names = tuple(ERROR_STATE_NAMES[i] for i in kept) + tuple(s.name for s in states)
+    sensed_offset = {"bias": 0, "rate": 1, "force": 4}
+    driven = [j for j, state in enumerate(states) if state.drive_density > 0.0]
+    drive = np.zeros((n, len(driven)))
+    for column, j in enumerate(driven):
+        drive[n_err + j, column] = states[j].drive_density
     return Structure(
         kept,
         error_index,
@@ -247,6 +260,10 @@ def structure(params: SinsParameters) -> Structure:
         initial_sigma,
         motion_matrices(params),
         earth_model(params),
+        np.array([s.axis + (0 if s.sensor == "gyro" else 3) for s in states], dtype=np.intp),
+        np.array([sensed_offset[s.sensed] + max(s.input_axis, 0) for s in states], dtype=np.intp),
+        np.array([s.decay_rate for s in states]),
+        drive,
     )
 
 
@@ -275,38 +292,21 @@ def assemble(s: Structure, params: SinsParameters, truth: np.ndarray) -> LinearS
         nav = navigation_matrix(params)
     # error_gain: body sensor errors (gyro x y z, accel x y z) per unit of each state
     error_gain = np.zeros((N_INPUTS, n))
-    for j, state in enumerate(s.states):
-        row = state.axis + (0 if state.sensor == "gyro" else 3)
-        if state.sensed == "bias":
-            error_gain[row, n_err + j] = 1.0
-        else:
-            sensed = rate if state.sensed == "rate" else force
-            error_gain[row, n_err + j] = float(sensed[state.input_axis])
+    sensed = np.concatenate([[1.0], rate, force])
+    error_gain[s.gain_rows, n_err + np.arange(len(s.states))] = sensed[s.gain_sensed]
     into_nav = sensor_input_matrix(attitude)[kept]
 
     F = np.zeros((n, n))
     F[:n_err, :n_err] = nav[np.ix_(kept, kept)]
     F[:n_err, n_err:] = into_nav @ error_gain[:, n_err:]
-    for j, state in enumerate(s.states):
-        F[n_err + j, n_err + j] = -state.decay_rate
+    F[n_err + np.arange(len(s.states)), n_err + np.arange(len(s.states))] = -s.decay
     B = np.zeros((n, N_INPUTS))
     B[:n_err] = into_nav
 
-    noise_columns: list[np.ndarray] = []
-    for sensor, offset in (("gyro", 0), ("accel", 3)):
-        white = float(getattr(params, sensor).white_noise)
-        if white > 0.0:
-            for axis in range(3):
-                column = np.zeros(n)
-                column[:n_err] = into_nav[:, offset + axis] * white
-                if column.any():
-                    noise_columns.append(column)
-    for j, state in enumerate(s.states):
-        if state.drive_density > 0.0:
-            column = np.zeros(n)
-            column[n_err + j] = state.drive_density
-            noise_columns.append(column)
-    G = np.column_stack(noise_columns) if noise_columns else np.zeros((n, 0))
+    white = np.zeros((n, N_INPUTS))
+    white[:n_err, :3] = into_nav[:, :3] * float(params.gyro.white_noise)
+    white[:n_err, 3:] = into_nav[:, 3:] * float(params.accel.white_noise)
+    G = np.hstack([white[:, np.any(white != 0.0, axis=0)], s.drive])
 
     k_g, g_g, k_a = s.known_motion
     known_motion = np.concatenate([k_g @ rate + g_g @ force, k_a @ force])
