@@ -167,7 +167,9 @@ BAD_STARTS = [
     ),
     pytest.param({"earth.radius": -5.0}, ("earth.radius", "[100000, "), id="negative-radius"),
     pytest.param({"mode": 2, "latitude": math.pi / 2}, ("latitude", "90 deg"), id="latitude-pole"),
-    pytest.param({"mode": 3}, ("mode", "1 = schuler, 2 = earth_rate", "got 3"), id="unknown-mode"),
+    pytest.param(
+        {"mode": 4}, ("mode", "1 = schuler, 2 = earth_rate, 3 = moving", "got 4"), id="unknown-mode"
+    ),
     pytest.param({"vertical_channel": 7}, ("vertical_channel", "2 = aided"), id="unknown-vertical"),
     pytest.param({"seed": -1}, ("seed", "0 .. 2147483647"), id="negative-seed"),
     pytest.param(

@@ -15,6 +15,7 @@ from __future__ import annotations
 import binascii
 import ctypes
 import math
+import re
 import shutil
 import signal
 import subprocess
@@ -32,6 +33,7 @@ from fmu_driver import BAD_STARTS, OUTPUT_NAMES, Instance, column, unpacked
 
 from sinsfmu import budget
 from sinsfmu.build import CONTRACT, read_model_description
+from sinsfmu.codegen import state_offsets
 from sinsfmu.native_build import (
     CORE_SOURCES,
     FMI2_CONTRACT,
@@ -46,7 +48,7 @@ from sinsfmu.native_build import (
     fmi3_token,
     fmi_headers,
 )
-from sinsfmu.params import SinsParameters
+from sinsfmu.params import PARAMETER_SPECS, SinsParameters
 from sinsfmu.variables import VARIABLES
 
 HOST_SOURCE = Path(__file__).resolve().parent / "native" / "fmi2_host.c"
@@ -395,6 +397,23 @@ def test_fixed_parameter_cannot_change_after_initialisation(native_fmi2_path: Pa
 
 
 # -- FMU state ------------------------------------------------------------------------------
+AT = state_offsets()
+"""Byte offset of each field of a state blob (SINS_STATE_AT_*, sins_state.h), and HEADER."""
+STATE_VERSION = int(
+    re.search(r"#define SINS_STATE_VERSION (\d+)u", (NATIVE_DIR / "sins_state.h").read_text())[1]
+)
+"""The layout version the native FMU writes (sins_state.h)."""
+
+
+def _u32(value: int) -> bytes:
+    return value.to_bytes(4, "little")
+
+
+def _put(blob: bytes, at: int, field: bytes) -> bytes:
+    """``blob`` with ``field`` written at byte ``at``, its CRC-32 recomputed."""
+    return sealed(blob[:at] + field + blob[at + len(field) :])
+
+
 def sealed(blob: bytes | bytearray) -> bytes:
     """The state blob with its CRC-32 trailer recomputed (binascii.crc32 is zlib's CRC-32),
     so that a changed field meets the value checks rather than the checksum."""
@@ -428,10 +447,14 @@ def test_get_set_state_restores_the_run_exactly(native_fmi2_path: Path) -> None:
     # a fresh instance with other (default) parameters takes the whole state over
     np.testing.assert_array_equal(_continued_elsewhere(native_fmi2_path, blob, steps), first)
     assert bytes(blob[:16]) == b"SinsErrorsNative"
-    assert int.from_bytes(bytes(blob[16:20]), "little") == 4  # layout version
-    assert int.from_bytes(bytes(blob[20:24]), "little") == len(blob) == 476 + 8 * (27 + 27**2)
+    assert STATE_VERSION == 5
+    version = AT["VERSION"]
+    assert int.from_bytes(bytes(blob[version : version + 4]), "little") == STATE_VERSION
+    size = AT["SIZE"]
+    assert int.from_bytes(bytes(blob[size : size + 4]), "little") == len(blob)
+    assert len(blob) == AT["HEADER"] + 8 * (27 + 27**2) + 4
     assert int.from_bytes(bytes(blob[-4:]), "little") == binascii.crc32(bytes(blob[:-4]))
-    offset = int.from_bytes(bytes(blob[464:472]), "little")
+    offset = int.from_bytes(bytes(blob[AT["BLOCK_OFFSET"] : AT["BLOCK_OFFSET"] + 8]), "little")
     assert 0 < offset < 128  # inside a block (SINS_BLOCK, sins_covariance.h)
 
 
@@ -441,27 +464,28 @@ def _f64(value: float) -> bytes:
 
 def _p(blob: bytes, i: int, j: int) -> int:
     """Byte offset of P0[i, j] in a state blob (sins_state.h)."""
-    n = int.from_bytes(blob[28:32], "little")
-    return 472 + 8 * (n + i * n + j)
+    n = int.from_bytes(blob[AT["N"] : AT["N"] + 4], "little")
+    return AT["HEADER"] + 8 * (n + i * n + j)
 
 
 CORRUPTIONS: dict[str, tuple[Any, str]] = {
     # name: (blob -> corrupted blob, words of the message)
     "foreign": (lambda b: b"SinsErrors-FMUstate\n" + b[20:], "magic"),
-    "version-3": (lambda b: sealed(b[:16] + (3).to_bytes(4, "little") + b[20:]), "version 3"),
-    "newer": (lambda b: sealed(b[:16] + (5).to_bytes(4, "little") + b[20:]), "newer"),
+    "version-3": (lambda b: _put(b, AT["VERSION"], _u32(3)), "version 3"),
+    "version-4": (lambda b: _put(b, AT["VERSION"], _u32(4)), "version 4"),
+    "newer": (lambda b: _put(b, AT["VERSION"], _u32(STATE_VERSION + 1)), "newer"),
     "crc": (lambda b: b[:-1] + bytes([b[-1] ^ 1]), "CRC-32"),
     "flipped-bit": (lambda b: b[:500] + bytes([b[500] ^ 8]) + b[501:], "CRC-32"),
-    "offset": (lambda b: sealed(b[:464] + (129).to_bytes(8, "little") + b[472:]), "block"),
-    "block": (lambda b: sealed(b[:448] + _f64(0.0) + b[456:]), "block"),
-    "block-step": (lambda b: sealed(b[:448] + _f64(0.25) + b[456:]), "block"),
-    "phase": (lambda b: sealed(b[:24] + (9).to_bytes(4, "little") + b[28:]), "phase"),
-    "phase-without-run": (lambda b: sealed(b[:24] + (2).to_bytes(4, "little") + b[28:]), "run"),
-    "negative-time": (lambda b: sealed(b[:376] + _f64(-1.0) + b[384:]), "time"),
+    "offset": (lambda b: _put(b, AT["BLOCK_OFFSET"], (129).to_bytes(8, "little")), "block"),
+    "block": (lambda b: _put(b, AT["BLOCK_STEP"], _f64(0.0)), "block"),
+    "block-step": (lambda b: _put(b, AT["BLOCK_STEP"], _f64(0.25)), "block"),
+    "phase": (lambda b: _put(b, AT["PHASE"], _u32(9)), "phase"),
+    "phase-without-run": (lambda b: _put(b, AT["PHASE"], _u32(2)), "run"),
+    "negative-time": (lambda b: _put(b, AT["TIME"], _f64(-1.0)), "time"),
     "truncated": (lambda b: b[:-8], "size"),
     "extended": (lambda b: b + b"\0" * 8, "size"),
     "nan-in-P": (lambda b: sealed(b[:-12] + _f64(np.nan) + b[-4:]), "covariance"),
-    "inf-in-z": (lambda b: sealed(b[:472] + _f64(np.inf) + b[480:]), "model state"),
+    "inf-in-z": (lambda b: _put(b, AT["HEADER"], _f64(np.inf)), "model state"),
     "negative-variance": (
         lambda b: sealed(b[: _p(b, 0, 0)] + _f64(-1.0) + b[_p(b, 0, 0) + 8 :]),
         "diagonal",
@@ -470,10 +494,10 @@ CORRUPTIONS: dict[str, tuple[Any, str]] = {
         lambda b: sealed(b[: _p(b, 0, 1)] + _f64(1e-3) + b[_p(b, 0, 1) + 8 :]),
         "symmetric",
     ),
-    "bad-parameter": (lambda b: sealed(b[:48] + _f64(-1.0) + b[56:]), "gyro.arw"),
+    "bad-parameter": (lambda b: _put(b, AT["REALS"], _f64(-1.0)), "gyro.arw"),
     # position north and east errors (states 6, 7) whose horizontal error overflows
     "huge-position": (
-        lambda b: sealed(b[: 472 + 48] + _f64(1.7e308) * 2 + b[472 + 64 :]),
+        lambda b: _put(b, AT["HEADER"] + 8 * 6, _f64(1.7e308) * 2),
         "position_error.horizontal would not be finite",
     ),
     "empty": (lambda b: b"", "magic"),
@@ -512,7 +536,9 @@ def test_state_blob_with_other_model_size_is_rejected_at_set(native_fmi2_path: P
         blob = bytearray(inst.slave.serializeFMUstate(state))
         inst.slave.freeFMUstate(state)
         # claim a gyro turn-on bias (3 more states) without the bytes for them
-        blob[48 + 8 * 1 : 48 + 8 * 2] = np.float64(1e-5).tobytes()
+        reals = [p.name for p in PARAMETER_SPECS if p.type == "Real"]  # value-reference order
+        at = AT["REALS"] + 8 * reals.index("gyro.turn_on_bias_sigma")
+        blob[at : at + 8] = np.float64(1e-5).tobytes()
         restored = inst.slave.deSerializeFMUstate(sealed(blob))
         with pytest.raises(FMICallException):
             inst.slave.setFMUstate(restored)
@@ -587,7 +613,8 @@ HOSTS = {
 
 def _compile_host(tmp_path: Path, version: str, flags: tuple[str, ...] = ()) -> Path:
     host = tmp_path / f"{version}_host"
-    command = [compiler(), *HOST_FLAGS, *flags, f"-I{fmi_headers()}", "-o", str(host)]
+    includes = [f"-I{fmi_headers()}", f"-I{NATIVE_DIR}"]  # sins_interface.h: the VRs
+    command = [compiler(), *HOST_FLAGS, *flags, *includes, "-o", str(host)]
     subprocess.run([*command, str(HOSTS[version][0]), "-ldl", "-lm"], check=True)
     return host
 
@@ -832,7 +859,9 @@ def test_fmi3_description_has_the_fmi2_variables_in_fmi3_types(native_fmi3_path:
             var.causality,
         )
         assert el.attrib.get("unit") == var.unit
-    assert {by_vr[vr].tag for vr in (0, 30, 31)} == {"Int32"}  # mode, vertical_channel, seed
+    vr_of = {var.name: vr for vr, var in enumerate(VARIABLES)}
+    integers = ("mode", "vertical_channel", "seed")
+    assert {by_vr[vr_of[name]].tag for name in integers} == {"Int32"}
     with zipfile.ZipFile(native_fmi3_path) as archive:
         assert "binaries/x86_64-linux/SinsErrors.so" in archive.namelist()
         build = ET.fromstring(archive.read("sources/buildDescription.xml"))
@@ -848,7 +877,7 @@ def _date(text: str) -> str:
     ("start", "words"),
     [
         ({"gyro.arw": -1.0}, ("gyro.arw", "[0, 0.1]")),
-        ({"mode": 3}, ("mode", "got 3")),
+        ({"mode": 4}, ("mode", "got 4")),
         ({"accel.noise_input.y": math.inf}, ("accel.noise_input.y", "finite")),
     ],
     ids=["negative-arw", "unknown-mode", "inf-input-start"],

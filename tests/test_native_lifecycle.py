@@ -20,7 +20,7 @@ from typing import Any
 import numpy as np
 import pytest
 from fmu_driver import OUTPUT_NAMES, Instance
-from test_native_fmu import ALL_SOURCES, Fmi3Instance, sealed
+from test_native_fmu import ALL_SOURCES, AT, Fmi3Instance, sealed
 
 STEPS = [0.5] * 6 + [0.01, 2.0] + [0.5] * 4
 """A block of repeated steps, other sizes, and a block again."""
@@ -389,10 +389,10 @@ def test_step_with_a_non_finite_result_fails_and_the_state_is_not_advanced(
 # -- corrupted state blobs ----------------------------------------------------------------------
 def _mutations(blob: bytes, rng: random.Random, count: int) -> list[tuple[str, bytes]]:
     """Byte flips, truncations, extensions (CRC left as is) and planted NaN/Inf/1e308
-    doubles at 8-byte fields from the parameters on (CRC recomputed, so that only the value
-    checks stand between them and the run)."""
+    doubles at the 8-byte fields from the Real parameters on (CRC recomputed, so that only
+    the value checks stand between them and the run)."""
     out = []
-    fields = range(48, len(blob) - 4, 8)
+    fields = range(AT["REALS"], len(blob) - 4, 8)  # every double from here on
     for k in range(count):
         kind = ("flip", "truncate", "extend", "plant")[k % 4]
         b = bytearray(blob)
@@ -413,8 +413,10 @@ def _mutations(blob: bytes, rng: random.Random, count: int) -> list[tuple[str, b
     return out
 
 
-INPUT_FIELDS = range(280, 376)
+INPUT_FIELDS = range(AT["INPUTS"], AT["TIME"])
 """Byte offsets of the inputs in a state (sins_state.h): any value, checked at doStep."""
+COUNT_FIELDS = (AT["STEPS"], AT["NORMALS"], AT["BLOCK_OFFSET"])
+"""Byte offsets of the uint64 counts in a state (sins_state.h): planted bytes are a number."""
 
 
 def test_fuzzed_state_blobs_are_refused_or_give_a_run_that_never_shows_a_non_finite(
@@ -453,11 +455,12 @@ def test_fuzzed_state_blobs_are_refused_or_give_a_run_that_never_shows_a_non_fin
                     continue
                 counts["accepted"] += 1
                 # only planted values can pass the checksum; a non-finite one only where
-                # any value is allowed (an input, checked when a step uses it)
+                # any value is allowed (an input, checked when a step uses it), or in a
+                # uint64 count, where the bytes are a number
                 assert kind.startswith("plant"), kind
                 at = int(kind.split("@")[1])
                 value = struct.unpack("<d", bad[at : at + 8])[0]
-                assert math.isfinite(value) or at in INPUT_FIELDS, kind
+                assert math.isfinite(value) or at in INPUT_FIELDS or at in COUNT_FIELDS, kind
                 assert np.all(np.isfinite(inst.output_array())), kind
                 for _ in range(3):
                     before = inst.output_array()

@@ -182,6 +182,18 @@ def state_layout() -> list[tuple[str, int, str]]:
     ]
 
 
+def state_offsets() -> dict[str, int]:
+    """Byte offset of each field of ``state_layout`` (``SINS_STATE_AT_*``), and ``HEADER``:
+    where z (8 n bytes) starts, then P0 (8 n^2), then the CRC-32 (4)."""
+    offsets = {}
+    offset = 0
+    for name, size, _ in state_layout():
+        offsets[name] = offset
+        offset += size
+    offsets["HEADER"] = offset
+    return offsets
+
+
 # -- the files ------------------------------------------------------------------------------
 def header_text() -> str:
     """The text of ``sins_interface.h``."""
@@ -226,12 +238,12 @@ def header_text() -> str:
         "",
         "/* Serialized FMU state: byte offset of each header field (codegen.state_layout). */",
     ]
-    offset = 0
+    offsets = state_offsets()
     for name, size, meaning in state_layout():
-        lines.append(f"#define SINS_STATE_AT_{name} {offset}u /* {size} bytes: {meaning} */")
-        offset += size
+        at = offsets[name]
+        lines.append(f"#define SINS_STATE_AT_{name} {at}u /* {size} bytes: {meaning} */")
     lines += [
-        f"#define SINS_STATE_HEADER {offset}u /* then z (8 n) and P0 (8 n^2) */",
+        f"#define SINS_STATE_HEADER {offsets['HEADER']}u /* then z (8 n) and P0 (8 n^2) */",
         "",
         "/* The rules across parameters (params.LATITUDE_EARTH_RATE, WGS84_NEEDS_EARTH_RATE);",
         " * %s: the latitude, %d: earth.model. */",

@@ -2,8 +2,9 @@
  *
  * Usage: fmi2_host LIBRARY GUID REPEATS
  * Each repeat loads nothing new: it instantiates, sets the parameters (every error source
- * in every 25th repeat, the 27-state model; the defaults otherwise), initialises,
- * takes 1000 steps of 0.01 s with changing inputs, saves, serializes, restores and frees
+ * in every 25th repeat, the 27-state model; the defaults otherwise; modes 1, 2 and 3 in
+ * turn), initialises, takes 1000 steps of 0.01 s with changing inputs (in mode 3 also a
+ * turning truth, so the model is discretised anew), saves, serializes, restores and frees
  * FMU states, then terminates and frees the instance. Every 10th repeat also checks the
  * error paths (a call in the wrong phase is refused and changes nothing; a NaN input and
  * h = 0 fail one step; a bad parameter fails exitInitializationMode, after which doStep and
@@ -18,6 +19,7 @@
 #include <string.h>
 
 #include "fmi2Functions.h"
+#include "sins_interface.h" /* value references and counts only: nothing is linked */
 
 static int messages = 0;
 
@@ -95,19 +97,38 @@ static int load(void *lib, Api *api)
         }                                                                                      \
     } while (0)
 
-/* value references (modelDescription/SinsErrors-fmi2-native.xml) */
-static const fmi2ValueReference SOURCES[] = {2, 3, 5, 10, 11, 13, 6, 15};
+/* value references (sins_interface.h, as modelDescription/SinsErrors-fmi2-native.xml) */
+static const fmi2ValueReference SOURCES[] = {
+    SINS_VR_GYRO_TURN_ON_BIAS_SIGMA, SINS_VR_GYRO_MARKOV_BIAS_SIGMA,
+    SINS_VR_GYRO_RATE_RANDOM_WALK,   SINS_VR_ACCEL_TURN_ON_BIAS_SIGMA,
+    SINS_VR_ACCEL_MARKOV_BIAS_SIGMA, SINS_VR_ACCEL_RANDOM_WALK,
+    SINS_VR_GYRO_BIAS_X,             SINS_VR_ACCEL_BIAS_Y,
+};
 static const fmi2Real SOURCE_VALUES[] = {2e-5, 1e-5, 1e-6, 1e-3, 5e-4, 1e-5, 1e-5, 1e-3};
-static const fmi2ValueReference MODE = 0, VERTICAL = 30, SEED = 31, ARW = 1;
-static const fmi2ValueReference GYRO_BIAS_INPUT_X = 33, ACCEL_NOISE_INPUT_Z = 44;
-static const fmi2ValueReference POSITION_NORTH = 54;
+static const fmi2ValueReference MODE = SINS_VR_MODE, VERTICAL = SINS_VR_VERTICAL_CHANNEL;
+static const fmi2ValueReference SEED = SINS_VR_SEED, ARW = SINS_VR_GYRO_ARW;
+static const fmi2ValueReference GYRO_BIAS_INPUT_X = SINS_VR_GYRO_BIAS_INPUT_X;
+static const fmi2ValueReference ACCEL_NOISE_INPUT_Z = SINS_VR_ACCEL_NOISE_INPUT_Z;
+static const fmi2ValueReference HEADING = SINS_VR_TRUTH_ATTITUDE_HEADING;
+static const fmi2ValueReference POSITION_NORTH = SINS_VR_POSITION_ERROR_NORTH;
+
+/* The inputs of step k: a slow gyro bias, and in mode 3 a turn every 100th step. */
+static fmi2Status set_inputs(const Api *api, fmi2Component c, fmi2Integer mode, int k)
+{
+    const fmi2Real value = 1e-6 * sin(0.01 * k), heading = 0.01 * (k / 100);
+    fmi2Status status = api->set_real(c, &GYRO_BIAS_INPUT_X, 1, &value);
+    if (status == fmi2OK && mode == 3) {
+        status = api->set_real(c, &HEADING, 1, &heading);
+    }
+    return status;
+}
 
 static int one_repeat(const Api *api, const char *guid, int repeat)
 {
     fmi2CallbackFunctions callbacks = {logger, calloc, free, NULL, NULL};
     fmi2Component c = api->instantiate("host", fmi2CoSimulation, guid, "", &callbacks,
                                        fmi2False, fmi2False);
-    fmi2Integer mode = 1 + repeat % 2, vertical = repeat % 3, seed = repeat;
+    fmi2Integer mode = 1 + repeat % 3, vertical = (repeat / 3) % 3, seed = repeat;
     fmi2FMUstate saved = NULL, copy = NULL;
     fmi2Real value, before, after;
     size_t size = 0;
@@ -126,8 +147,7 @@ static int one_repeat(const Api *api, const char *guid, int repeat)
     CHECK(api->exit_init(c) == fmi2OK);
     CHECK(api->exit_init(c) == fmi2Error && api->enter(c) == fmi2Error);
     for (k = 0; k < 1000; ++k) {
-        value = 1e-6 * sin(0.01 * k);
-        CHECK(api->set_real(c, &GYRO_BIAS_INPUT_X, 1, &value) == fmi2OK);
+        CHECK(set_inputs(api, c, mode, k) == fmi2OK);
         CHECK(api->do_step(c, 0.01 * k, 0.01, fmi2False) == fmi2OK);
         if (k % 100 == 0) {
             CHECK(api->get_state(c, &saved) == fmi2OK); /* reuses the saved state */
@@ -144,8 +164,7 @@ static int one_repeat(const Api *api, const char *guid, int repeat)
     free(bytes);
     CHECK(api->set_state(c, copy) == fmi2OK);
     for (k = 901; k < 1000; ++k) {
-        value = 1e-6 * sin(0.01 * k);
-        CHECK(api->set_real(c, &GYRO_BIAS_INPUT_X, 1, &value) == fmi2OK);
+        CHECK(set_inputs(api, c, mode, k) == fmi2OK);
         CHECK(api->do_step(c, 0.01 * k, 0.01, fmi2False) == fmi2OK);
     }
     CHECK(api->get_real(c, &POSITION_NORTH, 1, &after) == fmi2OK);

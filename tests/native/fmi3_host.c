@@ -1,8 +1,9 @@
 /* A C host for the native SinsErrors FMI 3.0 FMU, with no Python in the process.
  *
  * Usage: fmi3_host LIBRARY TOKEN REPEATS
- * Each repeat instantiates, sets parameters (every error source in every 25th repeat),
- * initialises, takes 1000 steps of 0.01 s, saves, serializes, deserializes and restores FMU
+ * Each repeat instantiates, sets parameters (every error source in every 25th repeat; modes
+ * 1, 2 and 3 in turn), initialises, takes 1000 steps of 0.01 s (in mode 3 with a turning
+ * truth, so the model is discretised anew), saves, serializes, deserializes and restores FMU
  * states (the restored run must repeat itself exactly), and every 10th repeat checks the
  * error paths (a call in the wrong phase is refused; a NaN input fails a step; a bad
  * parameter fails exitInitializationMode, after which doStep is refused and reset starts a
@@ -15,6 +16,7 @@
 #include <stdlib.h>
 
 #include "fmi3Functions.h"
+#include "sins_interface.h" /* value references and counts only: nothing is linked */
 
 static int messages = 0;
 
@@ -85,11 +87,20 @@ static int load(void *lib, Api *api)
         }                                                                                      \
     } while (0)
 
-/* value references (modelDescription/SinsErrors-fmi3.xml) */
-static const fmi3ValueReference SOURCES[] = {2, 3, 5, 10, 11, 13, 6, 15};
+/* value references (sins_interface.h, as modelDescription/SinsErrors-fmi3.xml) */
+static const fmi3ValueReference SOURCES[] = {
+    SINS_VR_GYRO_TURN_ON_BIAS_SIGMA, SINS_VR_GYRO_MARKOV_BIAS_SIGMA,
+    SINS_VR_GYRO_RATE_RANDOM_WALK,   SINS_VR_ACCEL_TURN_ON_BIAS_SIGMA,
+    SINS_VR_ACCEL_MARKOV_BIAS_SIGMA, SINS_VR_ACCEL_RANDOM_WALK,
+    SINS_VR_GYRO_BIAS_X,             SINS_VR_ACCEL_BIAS_Y,
+};
 static const fmi3Float64 SOURCE_VALUES[] = {2e-5, 1e-5, 1e-6, 1e-3, 5e-4, 1e-5, 1e-5, 1e-3};
-static const fmi3ValueReference INTEGERS[] = {0, 30, 31}; /* mode, vertical_channel, seed */
-static const fmi3ValueReference ARW = 1, GYRO_BIAS_INPUT_X = 33, POSITION_NORTH = 54;
+static const fmi3ValueReference INTEGERS[] = {SINS_VR_MODE, SINS_VR_VERTICAL_CHANNEL,
+                                              SINS_VR_SEED};
+static const fmi3ValueReference ARW = SINS_VR_GYRO_ARW;
+static const fmi3ValueReference GYRO_BIAS_INPUT_X = SINS_VR_GYRO_BIAS_INPUT_X;
+static const fmi3ValueReference HEADING = SINS_VR_TRUTH_ATTITUDE_HEADING;
+static const fmi3ValueReference POSITION_NORTH = SINS_VR_POSITION_ERROR_NORTH;
 
 static fmi3Status step(const Api *api, fmi3Instance c, double t, double h)
 {
@@ -98,11 +109,22 @@ static fmi3Status step(const Api *api, fmi3Instance c, double t, double h)
     return api->do_step(c, t, h, fmi3False, &event, &terminate, &early, &last);
 }
 
+/* The inputs of step k: a slow gyro bias, and in mode 3 a turn every 100th step. */
+static fmi3Status set_inputs(const Api *api, fmi3Instance c, fmi3Int32 mode, int k)
+{
+    const fmi3Float64 value = 1e-6 * sin(0.01 * k), heading = 0.01 * (k / 100);
+    fmi3Status status = api->set_float64(c, &GYRO_BIAS_INPUT_X, 1, &value, 1);
+    if (status == fmi3OK && mode == 3) {
+        status = api->set_float64(c, &HEADING, 1, &heading, 1);
+    }
+    return status;
+}
+
 static int one_repeat(const Api *api, const char *token, int repeat)
 {
     fmi3Instance c = api->instantiate("host", token, "", fmi3False, fmi3False, fmi3False,
                                       fmi3False, NULL, 0, NULL, logger, NULL);
-    const fmi3Int32 integers[] = {1 + repeat % 2, repeat % 3, repeat};
+    const fmi3Int32 integers[] = {1 + repeat % 3, (repeat / 3) % 3, repeat};
     fmi3FMUState saved = NULL, copy = NULL;
     fmi3Float64 value, before, after;
     size_t size = 0;
@@ -119,8 +141,7 @@ static int one_repeat(const Api *api, const char *token, int repeat)
     CHECK(api->exit_init(c) == fmi3Error);
     CHECK(api->enter(c, fmi3False, 0.0, 0.0, fmi3False, 0.0) == fmi3Error);
     for (k = 0; k < 1000; ++k) {
-        value = 1e-6 * sin(0.01 * k);
-        CHECK(api->set_float64(c, &GYRO_BIAS_INPUT_X, 1, &value, 1) == fmi3OK);
+        CHECK(set_inputs(api, c, integers[0], k) == fmi3OK);
         CHECK(step(api, c, 0.01 * k, 0.01) == fmi3OK);
         if (k % 100 == 0) {
             CHECK(api->get_state(c, &saved) == fmi3OK);
@@ -137,8 +158,7 @@ static int one_repeat(const Api *api, const char *token, int repeat)
     free(bytes);
     CHECK(api->set_state(c, copy) == fmi3OK);
     for (k = 901; k < 1000; ++k) {
-        value = 1e-6 * sin(0.01 * k);
-        CHECK(api->set_float64(c, &GYRO_BIAS_INPUT_X, 1, &value, 1) == fmi3OK);
+        CHECK(set_inputs(api, c, integers[0], k) == fmi3OK);
         CHECK(step(api, c, 0.01 * k, 0.01) == fmi3OK);
     }
     CHECK(api->get_float64(c, &POSITION_NORTH, 1, &after, 1) == fmi3OK);
