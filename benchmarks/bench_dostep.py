@@ -6,8 +6,8 @@ any extra flags after ``+``: ``main+-DSINS_NO_MULTIVERSION``, ``.+-O2``; default
 are driven side by side, alternating, best of ``--repeats``, with every sensor error source
 on (the 27-state earth_rate model):
 
-1. through FMPy (``FMU2Slave``): per step, set the twelve inputs, doStep, get all 28
-   outputs, the loop of a Python master;
+1. through FMPy (``FMU2Slave``): per step, set every input (the truth ones at their start
+   values), doStep, get all the outputs, the loop of a Python master;
 2. through a C host (``native/dostep_host.c``, the same loop in C, no Python), with steps
    of 0.01 s ("repeat": the covariance is propagated a block at a time) and with 0.01 s and
    0.011 s in turn ("alternate": no block starts, every step propagates the whole P), which
@@ -109,7 +109,8 @@ def time_fmpy(unpacked: Path, steps: int) -> float:
 
     description = read_model_description(str(unpacked))
     refs = {v.name: v.valueReference for v in description.modelVariables}
-    inputs = [v.valueReference for v in description.modelVariables if v.causality == "input"]
+    wired = [v for v in description.modelVariables if v.causality == "input"]
+    inputs = [v.valueReference for v in wired]
     outputs = [v.valueReference for v in description.modelVariables if v.causality == "output"]
     slave = FMU2Slave(
         guid=description.guid,
@@ -124,7 +125,8 @@ def time_fmpy(unpacked: Path, steps: int) -> float:
     slave.setupExperiment(startTime=0.0)
     slave.enterInitializationMode()
     slave.exitInitializationMode()
-    values = [1e-7] * len(inputs)
+    # the sensor-error inputs a small constant, the truth ones their start values
+    values = [float(v.start) if v.name.startswith("truth.") else 1e-7 for v in wired]
     t = 0.0
     begin = time.perf_counter()
     for _ in range(steps):
@@ -139,13 +141,13 @@ def time_fmpy(unpacked: Path, steps: int) -> float:
 
 
 def compile_host(tmp: Path) -> Path:
-    from sinsfmu.native_build import fmi_headers
+    from sinsfmu.native_build import NATIVE_DIR, fmi_headers
 
     exe = tmp / "dostep_host"
     host = HERE / "native" / "dostep_host.c"
+    includes = [f"-I{fmi_headers()}", f"-I{NATIVE_DIR}"]  # sins_interface.h: this tree's VRs
     subprocess.run(
-        ["cc", "-std=c99", "-O2", f"-I{fmi_headers()}", "-o", str(exe), str(host), "-ldl"],
-        check=True,
+        ["cc", "-std=c99", "-O2", *includes, "-o", str(exe), str(host), "-ldl"], check=True
     )
     return exe
 

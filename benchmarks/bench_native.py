@@ -2,7 +2,7 @@
 
 1. doStep of the native FMU through FMPy against a native do-nothing twin: the same FMI face
    (``fmi2_sinserrors.c``) linked with ``native/sins_core_null.c`` instead of the model core,
-   driven identically (simulate_fmu, all outputs recorded, all twelve inputs applied at every
+   driven identically (simulate_fmu, all outputs recorded, all inputs applied at every
    step);
 2. the raw C step (``native/bench_step.c``, no FMI) and the Python ``Stepper.step``, for
    scale (no target: users feel a doStep, see ``bench_dostep.py``), with every sensor
@@ -76,10 +76,12 @@ def time_fmpy(fmu: Path, steps: int, start: dict[str, object] | None = None) -> 
 
     from sinsfmu.variables import INPUTS
 
-    # every input connected (a constant 1e-6 on each), as a master with wired inputs does
+    # every input connected, as a master with wired inputs does: a constant 1e-6 on each
+    # sensor error, the truth at its start values
     names = [v.name for v in INPUTS]
+    row = [float(v.start) if v.name.startswith("truth.") else 1e-6 for v in INPUTS]
     inputs = np.array(
-        [(0.0, *[1e-6] * len(names)), (steps * STEP, *[1e-6] * len(names))],
+        [(0.0, *row), (steps * STEP, *row)],
         dtype=[("time", float)] + [(n, float) for n in names],
     )
     begin = time.perf_counter()

@@ -1,5 +1,5 @@
 /* A C host timing doStep of a native SinsErrors FMI 2.0 binary, as a master drives it:
- * per step it sets the twelve inputs, takes the step and reads all 28 outputs.
+ * per step it sets the sensor-error inputs, takes the step and reads all the outputs.
  *
  * Usage: dostep_host LIBRARY GUID STEPS PATTERN
  * Every sensor error source on, earth_rate mode (the 27-state model). PATTERN "repeat":
@@ -14,6 +14,7 @@
 #include <time.h>
 
 #include "fmi2Functions.h"
+#include "sins_interface.h" /* value references and counts only: nothing is linked */
 
 static void logger(fmi2ComponentEnvironment env, fmi2String name, fmi2Status status,
                    fmi2String category, fmi2String message, ...)
@@ -28,9 +29,19 @@ static double now(void)
     return (double)ts.tv_sec + 1e-9 * (double)ts.tv_nsec;
 }
 
-/* value references (modelDescription/SinsErrors-fmi2-native.xml) */
-static const fmi2ValueReference SOURCES[] = {2, 3, 5, 10, 11, 13};
+/* value references (sins_interface.h, as modelDescription/SinsErrors-fmi2-native.xml) */
+static const fmi2ValueReference SOURCES[] = {
+    SINS_VR_GYRO_TURN_ON_BIAS_SIGMA,  SINS_VR_GYRO_MARKOV_BIAS_SIGMA,
+    SINS_VR_GYRO_RATE_RANDOM_WALK,    SINS_VR_ACCEL_TURN_ON_BIAS_SIGMA,
+    SINS_VR_ACCEL_MARKOV_BIAS_SIGMA,  SINS_VR_ACCEL_RANDOM_WALK,
+};
 static const fmi2Real SOURCE_VALUES[] = {2e-5, 1e-5, 1e-6, 1e-3, 5e-4, 1e-5};
+/* the sensor-error inputs: bias and noise input of each sensor axis, from the first on
+ * (the truth inputs keep their start values) */
+#define N_SENSOR_INPUTS (2 * SINS_N_SENSORS * SINS_N_AXES)
+#define FIRST_SENSOR_INPUT SINS_VR_GYRO_BIAS_INPUT_X
+typedef char sensor_inputs_are_contiguous
+    [SINS_VR_ACCEL_NOISE_INPUT_Z - FIRST_SENSOR_INPUT + 1 == N_SENSOR_INPUTS ? 1 : -1];
 
 int main(int argc, char **argv)
 {
@@ -45,9 +56,10 @@ int main(int argc, char **argv)
     fmi2GetRealTYPE *get_real;
     fmi2DoStepTYPE *do_step;
     fmi2CallbackFunctions callbacks = {logger, calloc, free, NULL, NULL};
-    fmi2ValueReference inputs[12], outputs[28];
-    fmi2Real input_values[12], output_values[28], check = 0.0, best = 1e300;
-    const fmi2ValueReference mode = 0;
+    fmi2ValueReference inputs[N_SENSOR_INPUTS], outputs[SINS_N_OUTPUT_VARS];
+    fmi2Real input_values[N_SENSOR_INPUTS], output_values[SINS_N_OUTPUT_VARS];
+    fmi2Real check = 0.0, best = 1e300;
+    const fmi2ValueReference mode = SINS_VR_MODE;
     const fmi2Integer earth_rate = 2;
     long steps, k;
     int i, run, alternate;
@@ -71,11 +83,11 @@ int main(int argc, char **argv)
     *(void **)&set_integer = dlsym(lib, "fmi2SetInteger");
     *(void **)&get_real = dlsym(lib, "fmi2GetReal");
     *(void **)&do_step = dlsym(lib, "fmi2DoStep");
-    for (i = 0; i < 12; ++i) {
-        inputs[i] = 33 + (fmi2ValueReference)i;
+    for (i = 0; i < N_SENSOR_INPUTS; ++i) {
+        inputs[i] = FIRST_SENSOR_INPUT + (fmi2ValueReference)i;
     }
-    for (i = 0; i < 28; ++i) {
-        outputs[i] = 45 + (fmi2ValueReference)i;
+    for (i = 0; i < SINS_N_OUTPUT_VARS; ++i) {
+        outputs[i] = SINS_VR_FIRST_OUTPUT + (fmi2ValueReference)i;
     }
     for (run = 0; run < 3; ++run) {
         fmi2Component c = instantiate("bench", fmi2CoSimulation, argv[2], "", &callbacks,
@@ -91,12 +103,12 @@ int main(int argc, char **argv)
         start = now();
         for (k = 0; k < steps; ++k) {
             const double h = alternate && k % 2 ? 0.011 : 0.01;
-            for (i = 0; i < 12; ++i) {
+            for (i = 0; i < N_SENSOR_INPUTS; ++i) {
                 input_values[i] = 1e-7 * (double)((k + i) % 5);
             }
-            if (set_real(c, inputs, 12, input_values) != fmi2OK ||
+            if (set_real(c, inputs, N_SENSOR_INPUTS, input_values) != fmi2OK ||
                 do_step(c, t, h, fmi2True) != fmi2OK ||
-                get_real(c, outputs, 28, output_values) != fmi2OK) {
+                get_real(c, outputs, SINS_N_OUTPUT_VARS, output_values) != fmi2OK) {
                 fprintf(stderr, "step %ld failed\n", k);
                 return 1;
             }
@@ -105,7 +117,7 @@ int main(int argc, char **argv)
         if (now() - start < best) {
             best = now() - start;
         }
-        check += output_values[27];
+        check += output_values[SINS_N_OUTPUT_VARS - 1];
         free_instance(c);
     }
     printf("%.3f us/step (checksum %g)\n", best / (double)steps * 1e6, check);

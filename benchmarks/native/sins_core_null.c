@@ -33,6 +33,27 @@ void sins_stepper_set_external(SinsStepper *s, const double external[SINS_N_INPU
     memcpy(s->external, external, sizeof s->external);
 }
 
+void sins_stepper_set_truth(SinsStepper *s, const double truth[SINS_N_TRUTH])
+{
+    memcpy(s->truth, truth, sizeof s->truth);
+}
+
+int sins_same_truth(const double *a, const double *b)
+{
+    int i;
+    for (i = 0; i < SINS_N_TRUTH; ++i) {
+        if (a[i] != b[i]) {
+            return 0;
+        }
+    }
+    return 1;
+}
+
+void sins_stepper_set_ops_truth(SinsStepper *s, const double last[SINS_N_TRUTH])
+{
+    memcpy(s->ops_truth, last, sizeof s->ops_truth);
+}
+
 int sins_stepper_step(SinsStepper *s, double h)
 {
     s->time += h;
