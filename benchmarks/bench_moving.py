@@ -58,10 +58,13 @@ EVERY_SOURCE = {
 
 
 def turning_flight(seconds: float, rate: float) -> Trajectory:
-    """Coordinated 3 deg/s turns both ways with a climb between, at 200 m/s."""
+    """Coordinated 3 deg/s turns both ways with a climb between, at 200 m/s (turns ramped
+    over 3 s, less for short flights)."""
     earth = EarthModel(SPHERE, 6371000.0, 9.81, 7.292115e-5)
-    segments = [Turn(seconds / 3, 3.0 * DEG), Climb(seconds / 6, 3.0 * DEG, ramp=seconds / 20)]
-    segments += [Turn(seconds / 3, -3.0 * DEG), Hold(seconds / 6 + 1.0)]
+    ramp = min(3.0, seconds / 12)
+    segments = [Turn(seconds / 3, 3.0 * DEG, ramp=ramp)]
+    segments += [Climb(seconds / 6, 3.0 * DEG, ramp=seconds / 20)]
+    segments += [Turn(seconds / 3, -3.0 * DEG, ramp=ramp), Hold(seconds / 6 + 1.0)]
     return from_segments(segments, earth, start_latitude=0.9599, start_speed=200.0, rate=rate)
 
 
