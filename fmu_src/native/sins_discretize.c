@@ -113,19 +113,34 @@ int sins_discretise(const SinsSystem *sys, double h, SinsDiscretisation *out)
     return sins_discretise_model(sys->n, sys->F, sys->B, sys->Qc, h, out);
 }
 
+/* 1 if state i has a non-zero row of F or of Qc (noise can reach it), else 0. */
+static int moves(int n, const double *F, const double *Qc, int i)
+{
+    int j;
+    for (j = 0; j < n; ++j) {
+        if (F[i * n + j] != 0.0 || Qc[i * n + j] != 0.0) {
+            return 1;
+        }
+    }
+    return 0;
+}
+
 /* One exact step of hs [s]: phi, gamma from expm([[F B] [0 0]] hs), qd = Phi M12 (Van
- * Loan, Qc scaled to O(1)); not yet symmetrised. 0, or -1 out of memory. */
+ * Loan, Qc scaled to O(1)); not yet symmetrised. States that noise never reaches (random
+ * constants: a zero row of F and of Qc) have no row or column in Qd, so Van Loan runs over
+ * the others only ("moving", as discretize._exact_step): the same Qd, from a 2 nm x 2 nm
+ * exponential. 0, or -1 out of memory. */
 static int exact_step(int n, const double *F, const double *B, const double *Qc, double hs,
                       double *phi, double *gamma, double *qd)
 {
-    const int m = SINS_N_INPUTS, na = n + SINS_N_INPUTS, nv = 2 * n;
+    const int m = SINS_N_INPUTS, na = n + SINS_N_INPUTS;
     double *aug = calloc((size_t)(na * na), sizeof *aug);
     double *exp_aug = calloc((size_t)(na * na), sizeof *exp_aug);
-    double *vl = calloc((size_t)(nv * nv), sizeof *vl);
-    double *exp_vl = calloc((size_t)(nv * nv), sizeof *exp_vl);
+    int *moving = malloc((size_t)n * sizeof *moving);
+    double *vl = NULL, *exp_vl = NULL;
     double qc_scale = 0.0;
-    int i, j, k, rc = -1;
-    if (aug == NULL || exp_aug == NULL || vl == NULL || exp_vl == NULL) {
+    int i, j, k, nm = 0, nv, rc = -1;
+    if (aug == NULL || exp_aug == NULL || moving == NULL) {
         goto done;
     }
     for (i = 0; i < n; ++i) {
@@ -155,22 +170,34 @@ static int exact_step(int n, const double *F, const double *B, const double *Qc,
     memset(qd, 0, (size_t)(n * n) * sizeof *qd);
     if (qc_scale > 0.0) {
         for (i = 0; i < n; ++i) {
-            for (j = 0; j < n; ++j) {
-                vl[i * nv + j] = -F[i * n + j] * hs;
-                vl[i * nv + n + j] = (Qc[i * n + j] / qc_scale) * hs;
-                vl[(n + i) * nv + n + j] = F[j * n + i] * hs;
+            if (moves(n, F, Qc, i)) {
+                moving[nm++] = i;
+            }
+        }
+        nv = 2 * nm;
+        vl = calloc((size_t)(nv * nv), sizeof *vl);
+        exp_vl = calloc((size_t)(nv * nv), sizeof *exp_vl);
+        if (vl == NULL || exp_vl == NULL) {
+            goto done;
+        }
+        for (i = 0; i < nm; ++i) {
+            for (j = 0; j < nm; ++j) {
+                const int a = moving[i], b = moving[j];
+                vl[i * nv + j] = -F[a * n + b] * hs;
+                vl[i * nv + nm + j] = (Qc[a * n + b] / qc_scale) * hs;
+                vl[(nm + i) * nv + nm + j] = F[b * n + a] * hs;
             }
         }
         if (sins_expm((size_t)nv, vl, exp_vl) != 0) {
             goto done;
         }
-        for (i = 0; i < n; ++i) { /* qd = (Phi @ M12) * qc_scale */
-            for (j = 0; j < n; ++j) {
+        for (i = 0; i < nm; ++i) { /* qd[moving, moving] = (Phi[moving, moving] M12) qc_scale */
+            for (j = 0; j < nm; ++j) {
                 double sum = 0.0;
-                for (k = 0; k < n; ++k) {
-                    sum += phi[i * n + k] * exp_vl[k * nv + n + j];
+                for (k = 0; k < nm; ++k) {
+                    sum += phi[moving[i] * n + moving[k]] * exp_vl[k * nv + nm + j];
                 }
-                qd[i * n + j] = sum * qc_scale;
+                qd[moving[i] * n + moving[j]] = sum * qc_scale;
             }
         }
     }
@@ -178,6 +205,7 @@ static int exact_step(int n, const double *F, const double *B, const double *Qc,
 done:
     free(aug);
     free(exp_aug);
+    free(moving);
     free(vl);
     free(exp_vl);
     return rc;

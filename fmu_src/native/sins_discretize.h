@@ -3,7 +3,9 @@
  *  - Phi = expm(F h), Gamma = int_0^h expm(F s) ds B, from one exponential of the augmented
  *    matrix [[F, B], [0, 0]] h (inputs held over the step);
  *  - Qd by Van Loan: expm([[-F, Qc], [0, F^T]] h) = [[., M12], [0, M22]], Qd = Phi M12,
- *    with Qc scaled to O(1) first (Van Loan is linear in Qc) and symmetrised after;
+ *    with Qc scaled to O(1) first (Van Loan is linear in Qc) and symmetrised after, over
+ *    the states with a non-zero row of F or Qc only (the others, random constants, have
+ *    no row or column in Qd);
  *  - S with S S^T = Qd by sins_psd_sqrt, exact when Qd is singular. */
 #ifndef SINS_DISCRETIZE_H
 #define SINS_DISCRETIZE_H
