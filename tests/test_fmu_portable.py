@@ -563,16 +563,24 @@ def test_a_python_without_numpy_gets_a_message_and_a_discarded_step(
 def test_a_c_host_whose_python_lacks_numpy_ends_with_an_error_not_a_crash(
     fmu_path: Path, tmp_path: Path
 ) -> None:
-    """The interpreter itself (PYTHONHOME, no PYTHONPATH): this base Python has no numpy."""
+    """The interpreter itself (PYTHONHOME), with a numpy that cannot be imported first on
+    its path: deterministic whatever the base interpreter has installed (relying on a base
+    Python without numpy failed twice in a dozen runs here: numpy was found from a place
+    not identified)."""
     args, env, _ = _c_host(fmu_path, tmp_path)
-    env.pop("PYTHONPATH")
+    blocked = tmp_path / "no_numpy" / "numpy"
+    blocked.mkdir(parents=True)
+    (blocked / "__init__.py").write_text(
+        'raise ModuleNotFoundError("No module named \'numpy\'", name="numpy")\n',
+        encoding="utf-8",
+    )
+    env["PYTHONPATH"] = str(blocked.parent)
     check = subprocess.run(
         [str(Path(sys.base_prefix) / "bin" / "python3"), "-c", "import numpy"],
         capture_output=True,
         env=env,
     )
-    if check.returncode == 0:
-        pytest.skip("the base interpreter has numpy: nothing to show")
+    assert check.returncode != 0 and b"No module named 'numpy'" in check.stderr
     proc = subprocess.run(args, capture_output=True, text=True, timeout=120, env=env, cwd=tmp_path)
     assert proc.returncode == 4, f"{proc.returncode}\n{proc.stdout}\n{proc.stderr}"  # the host's
     assert "fmi2DoStep failed" in proc.stderr  # the first call that can fail, not a crash
