@@ -28,6 +28,18 @@ EVERY_SOURCE = {
     "accel.bias.x": 1e-3,
     "init.attitude_error.north": 1e-4,
     "init.position_error.east": 3.0,
+    "gyro.scale_factor_sigma": 1e-3,
+    "gyro.misalignment_sigma": 5e-4,
+    "gyro.g_sensitivity_sigma": 1e-5,
+    "accel.scale_factor_sigma": 2e-3,
+    "accel.misalignment_sigma": 3e-4,
+    "gyro.scale_factor.x": 2e-4,
+    "gyro.g_sensitivity.yz": 3e-6,
+    "accel.scale_factor.z": 1e-3,
+    "accel.misalignment.xz": 2e-4,
+    "init.attitude_sigma.down": 2e-3,
+    "init.velocity_sigma.north": 0.1,
+    "init.position_sigma.east": 4.0,
 }
 SIGMA_NAMES = [
     f"sigma.{q}.{a}"
@@ -42,7 +54,14 @@ ERROR_NAMES = [
 
 
 @pytest.mark.parametrize(
-    "extra", [{}, {"mode": 2, "vertical_channel": 1, "latitude": 0.6}], ids=["schuler", "earth"]
+    "extra",
+    [
+        {},
+        {"mode": 2, "vertical_channel": 1, "latitude": 0.6},
+        {"mode": 2, "earth.model": 1, "latitude": 0.6},
+        {"mode": 3},
+    ],
+    ids=["schuler", "earth", "earth-wgs84", "moving-at-rest"],
 )
 def test_total_is_the_fmus_sigma_and_the_mean_its_noise_free_run(
     fmu_path: Path, extra: dict[str, float]
@@ -90,7 +109,9 @@ def test_rows_are_the_papers_closed_forms_in_the_schuler_model() -> None:
 def test_budget_at_time_zero_is_the_initial_distribution() -> None:
     params = SinsParameters.from_flat({"accel.turn_on_bias_sigma": 1e-3, **EVERY_SOURCE})
     result = error_budget(params, 0.0)
-    assert np.all(result.total == 0.0)
+    initial = np.zeros(9)
+    initial[[2, 3, 7]] = [2e-3, 0.1, 4.0]  # the init.*_sigma of EVERY_SOURCE
+    np.testing.assert_array_equal(result.total, initial)
     assert result.initial_errors[0] == 1e-4 and result.initial_errors[7] == 3.0
 
 

@@ -6,8 +6,9 @@ At each requested time:
    :mod:`sinsfmu.error_budget`): 1-sigma attitude [deg], velocity [m/s] and position [m]
    errors per north, east, down axis, and the total, which is the 1-sigma of the whole
    model (the FMU's ``sigma.*``: the rows add in quadrature to it);
-2. the deterministic (mean) errors of the known biases and of the initial errors, signed,
-   not in the total;
+2. the deterministic (mean) errors of the known sensor errors (biases; scale factor,
+   misalignment and g-sensitivity on what a parked IMU senses) and of the initial errors,
+   signed, not in the total;
 3. the horizontal position figures of the total: DRMS (the FMU's
    ``sigma.position.horizontal``), 2DRMS, CEP (50 %) and the 1-sigma ellipse;
 4. the paper's closed forms for one horizontal Schuler channel (eqs. 1-12: white noise
@@ -155,7 +156,7 @@ def _budget_text_at(params: SinsParameters, t: float, budget: ErrorBudget) -> li
     if np.any(budget.known_bias) or np.any(budget.initial_errors):
         lines.append("deterministic errors (mean, signed; not in the total):")
         if np.any(budget.known_bias):
-            lines.append(_line("  known biases", budget.known_bias))
+            lines.append(_line("  known sensor errors", budget.known_bias))
         if np.any(budget.initial_errors):
             lines.append(_line("  initial errors", budget.initial_errors))
     figures = budget.horizontal.as_dict()

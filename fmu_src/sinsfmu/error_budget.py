@@ -7,7 +7,12 @@ which is the FMU's ``sigma.*``. Each P(t) is the exact discretisation over [0, t
 (``P(t) = Phi(t) P0 Phi(t)^T + Qd(t)``, :mod:`sinsfmu.discretize`, which reaches long
 spans by doubling), so no step size enters.
 The deterministic errors (known biases, initial errors) are the mean of the error; they
-are not in the 1-sigma total.
+are not in the 1-sigma total. The known biases include the known scale-factor,
+misalignment and g-sensitivity errors acting on what a parked IMU senses (gravity and the
+Earth rate).
+
+The budget is of a parked vehicle: modes 1 and 2 as they are, mode 3 at the truth inputs'
+start values (at rest). Along a trajectory, run the FMU or the ensembles with it.
 
 Units: attitude phi [rad], velocity [m/s], position [m], per north, east, down axis.
 """
@@ -22,12 +27,13 @@ from .discretize import discretise
 from .horizontal import HorizontalAccuracy, horizontal_accuracy
 from .model import build_system, known_bias
 from .params import SinsParameters, validate
-from .sensors import SENSORS, SOURCE_TABLE, sensor_parameter_name
+from .sensors import MOTION_SOURCES, NAV_INITIAL, SENSORS, SOURCE_TABLE, sensor_parameter_name
 
 
 def _random_sources() -> dict[str, str]:
-    """Each sensor's white noise, then its sources of :data:`sensors.SOURCE_TABLE`, by the
-    parameter that switches each on, with a label."""
+    """Each sensor's white noise, then its sources of :data:`sensors.SOURCE_TABLE` and
+    :data:`sensors.MOTION_SOURCES`, by the parameter that switches each on, with a label;
+    then the initial uncertainties (each ``init.*_sigma`` group of three axes)."""
     sources = {}
     for sensor in SENSORS:
         white = sensor_parameter_name(sensor, "white_noise")
@@ -35,11 +41,25 @@ def _random_sources() -> dict[str, str]:
         for source in SOURCE_TABLE:
             name = sensor_parameter_name(sensor, source.present_if)
             sources[name] = f"{sensor} {source.name.replace('_', ' ')}"
+    for motion in MOTION_SOURCES:
+        for sensor in motion.sensors:
+            sources[f"{sensor}.{motion.sigma}"] = f"{sensor} {motion.name.replace('_', ' ')}"
+    for _, sigma in NAV_INITIAL:
+        sources[f"init.{sigma}"] = f"initial {sigma.split('_')[0]} uncertainty"
     return sources
 
 
 SOURCES: dict[str, str] = _random_sources()
-"""The random sources, by the parameter that switches each on (a zero turns it off)."""
+"""The random sources, by the parameter that switches each on (a zero turns it off); an
+``init.*_sigma`` key stands for its three axes."""
+
+
+def _parameters_of(source: str) -> list[str]:
+    """The parameters a source key of :data:`SOURCES` stands for."""
+    if source.startswith("init."):
+        return [f"{source}.{axis}" for axis in ("north", "east", "down")]
+    return [source]
+
 
 QUANTITIES = ("attitude", "velocity", "position")
 AXES = ("north", "east", "down")
@@ -66,7 +86,9 @@ class ErrorBudget:
 
 def configured_sources(params: SinsParameters) -> list[str]:
     """The random sources that ``params`` switches on, in :data:`SOURCES` order."""
-    return [name for name in SOURCES if float(params.get(name)) > 0.0]
+    return [
+        name for name in SOURCES if any(float(params.get(p)) > 0.0 for p in _parameters_of(name))
+    ]
 
 
 def only(params: SinsParameters, source: str | None) -> SinsParameters:
@@ -74,7 +96,8 @@ def only(params: SinsParameters, source: str | None) -> SinsParameters:
     alone = params.copy()
     for name in SOURCES:
         if name != source:
-            alone.set(name, 0.0)
+            for parameter in _parameters_of(name):
+                alone.set(parameter, 0.0)
     return alone
 
 
@@ -90,7 +113,7 @@ def _at(params: SinsParameters, t: float) -> tuple[np.ndarray, np.ndarray, np.nd
         d = discretise(system, t)  # long spans by doubling, exactly
         p = d.phi @ p0 @ d.phi.T + d.qd
         from_init = d.phi @ system.initial_mean
-        from_bias = d.gamma @ np.array(known_bias(params))
+        from_bias = d.gamma @ (np.array(known_bias(params)) + system.known_motion)
     kept = np.flatnonzero(system.error_index >= 0)
     index = system.error_index[kept]
     cov, means = np.zeros((9, 9)), np.zeros((2, 9))
