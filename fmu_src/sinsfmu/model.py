@@ -1,15 +1,21 @@
-"""Continuous-time SINS error model ``dz/dt = F z + B u + G w`` (DESIGN 3.1-3.3).
+"""Continuous-time SINS error model ``dz/dt = F z + B u + G w`` (DESIGN 3.1-3.3, 6).
 
 State vector z, in this order (the order of the per-step normal draws, DESIGN 3.5):
 
 1. attitude error phi [rad]: north, east, down;
 2. velocity error [m/s]: north, east, down (down dropped when ``vertical_channel`` = 2);
 3. position error [m]: north, east, down (down dropped when ``vertical_channel`` = 2);
-4. the sensor bias states of :mod:`sinsfmu.sensors`, in their documented order.
+4. the sensor states of :mod:`sinsfmu.sensors` (bias states, then the random scale
+   factors, misalignments and g-sensitivities), in their documented order.
 
-Input u [rad/s, m/s^2]: the deterministic sensor errors held over a step, gyro x y z then
-accelerometer x y z (known bias + bias input + noise input). w is unit-intensity white
-noise; the columns of G carry the densities, so the noise intensity is ``Qc = G G^T``.
+Input u [rad/s, m/s^2]: the deterministic sensor errors held over a step, in body axes,
+gyro x y z then accelerometer x y z (known bias + known motion-dependent errors + bias
+input + noise input). w is unit-intensity white noise; the columns of G carry the
+densities, so the noise intensity is ``Qc = G G^T``.
+
+F, B and G are those of a truth (:mod:`sinsfmu.truth`): the one of the ``truth.*`` inputs
+in mode 3 (:mod:`sinsfmu.motion`), the parked one of ``latitude`` in modes 1 and 2. Sensor
+errors act through ``C_b^n`` of the true attitude (the identity when parked).
 
 Sign conventions: phi-angle, errors computed minus true; a gyro error eps enters as
 ``dphi/dt = ... - eps`` and an accelerometer error da as ``ddv/dt = ... + da``.

@@ -9,15 +9,23 @@ Per communication step h the stepper applies the exact discrete model of
 Random numbers (DESIGN 3.5), from one Philox4x64-10 stream keyed by ``seed``
 (:class:`sinsfmu.philox.NormalBuffer`), in this order:
 
-1. at reset: one normal per randomly initialised bias state, in state order (turn-on
-   biases gyro x y z, accelerometer x y z, then Gauss-Markov biases in the same order);
+1. at reset (:meth:`LinearSystem.initial_draw_order`): one normal per randomly initialised
+   sensor state, in state order (turn-on biases gyro x y z, accelerometer x y z, then
+   Gauss-Markov biases in the same order, then the random scale factors, misalignments
+   and g-sensitivities), then one per navigation error with an initial sigma (attitude,
+   velocity, position; N E D);
 2. per step: n normals, one per state of z in state order (see :mod:`sinsfmu.model`),
    including states whose row of S is zero.
 
+Mode 3 (moving): :meth:`Stepper.set_truth` gives the true trajectory held over the next
+steps; a new truth rebuilds the system (:func:`sinsfmu.model.assemble`) and discretises
+it on its first step, a repeated one reuses both (the last :data:`TRUTH_CACHE` truths).
+
 With ``noise_enabled`` false nothing is drawn: z follows its mean; P is propagated as
 always. The sample path allocates no new matrices per step (products go into preallocated
-buffers); P is propagated a block of steps at a time while the step size repeats
-(:mod:`sinsfmu.covariance`), exactly, and identically after a state restore.
+buffers); P is propagated a block of steps at a time while the step size (and in mode 3
+the truth) repeats (:mod:`sinsfmu.covariance`), exactly, and identically after a state
+restore.
 """
 
 from __future__ import annotations
