@@ -288,3 +288,19 @@ def test_run_script_reports_the_vehicle_system(vehicle: VehicleFiles) -> None:
     reports = [line for line in run.stdout.splitlines() if line.startswith("vehicle: max |")]
     assert len(reports) == 2, run.stdout
     assert all(line.endswith("= 0.000e+00 (relative 0.000e+00)") for line in reports), reports
+
+
+def test_every_helper_fmu_guards_its_own_pythonfmu_binary(vehicle: VehicleFiles) -> None:
+    """Each pythonfmu FMU carries a copy of pythonfmu 0.7's binary, which frees its Python
+    state twice at exit (sinsfmu.pythonfmu_exit); a process that ran the vehicle system
+    aborted at exit once in a dozen runs while only SinsErrors guarded its copy. The helper
+    FMUs bundle the guard and apply it to their own binary when instantiated."""
+    for role in (GENERATOR, NAV):
+        fmu = vehicle.fmus[role]
+        with zipfile.ZipFile(fmu) as archive:
+            names = set(archive.namelist())
+        assert {"resources/exit_guard.py", "resources/pythonfmu_exit.py"} <= names, role
+        simulate_fmu(str(fmu), stop_time=1.0, output_interval=0.5)
+        guard = sys.modules["_example_pythonfmu_exit"]
+        held = {Path(p).name for p in guard._held}
+        assert f"{read_model_description(str(fmu)).modelName}.so" in held, (role, held)

@@ -27,6 +27,7 @@ from typing import Any
 
 sys.path.insert(0, str(Path(__file__).resolve().parent))
 
+from exit_guard import bundled_files  # noqa: E402
 from system_config import BY_COMPONENT, CONNECTIONS, DEFAULT_PRESET, HERE  # noqa: E402
 from system_container import CONTAINER_NAME, build_container  # noqa: E402
 from system_structure import (  # noqa: E402
@@ -68,7 +69,7 @@ def build_helper_fmu(script: str, dest: Path) -> Path:
     modules_before = set(sys.modules)
     path_before = list(sys.path)
     try:
-        FmuBuilder.build_FMU(HERE / script, dest=dest)
+        FmuBuilder.build_FMU(HERE / script, dest=dest, project_files=bundled_files())
     finally:
         # pythonfmu imports the slave (and adds this folder to sys.path) to build it; forget
         # both, so that an FMU loaded later in this process imports its own bundled copy.

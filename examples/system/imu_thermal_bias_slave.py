@@ -21,6 +21,7 @@ import math
 import sys
 from typing import Any
 
+from exit_guard import hold_python_state_of
 from pythonfmu import Fmi2Causality, Fmi2Slave, Fmi2Variability, Real
 from pythonfmu.default_experiment import DefaultExperiment
 from pythonfmu.enums import Fmi2Status
@@ -78,6 +79,7 @@ class ImuThermalBias(Fmi2Slave):
 
     def __init__(self, **kwargs: Any) -> None:
         super().__init__(**kwargs)
+        hold_python_state_of(self)  # pythonfmu 0.7 frees its state twice at exit
         self._values = {name: spec[0] for name, spec in PARAMETERS.items()}
         self._time = 0.0
         self._temperature: float | None = None  # None until initialisation ends

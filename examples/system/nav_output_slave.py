@@ -14,6 +14,7 @@ from __future__ import annotations
 
 from typing import Any
 
+from exit_guard import hold_python_state_of
 from pythonfmu import Fmi2Causality, Fmi2Slave, Fmi2Variability, Real
 from pythonfmu.default_experiment import DefaultExperiment
 
@@ -53,6 +54,7 @@ class NavOutput(Fmi2Slave):
 
     def __init__(self, **kwargs: Any) -> None:
         super().__init__(**kwargs)
+        hold_python_state_of(self)  # pythonfmu 0.7 frees its state twice at exit
         self._values = {name: spec[0] for name, spec in PARAMETERS.items()}
         self._inputs = dict.fromkeys(INPUTS, 0.0)
         self._time = 0.0

@@ -31,6 +31,7 @@ import sys
 from pathlib import Path
 from typing import Any
 
+from exit_guard import hold_python_state_of
 from pythonfmu import Fmi2Causality, Fmi2Slave, Fmi2Variability, Integer, Real
 from pythonfmu.default_experiment import DefaultExperiment
 from pythonfmu.enums import Fmi2Status
@@ -75,6 +76,7 @@ class TrajectoryGenerator(Fmi2Slave):
 
     def __init__(self, **kwargs: Any) -> None:
         super().__init__(**kwargs)
+        hold_python_state_of(self)  # pythonfmu 0.7 frees its state twice at exit
         self._resources = Path(self.resources) if self.resources else Path(__file__).parent
         spec = json.loads((self._resources / VARIABLES_FILE).read_text(encoding="utf-8"))
         self._outputs: list[list[str]] = spec["truth"]

@@ -26,6 +26,7 @@ from dataclasses import dataclass
 from pathlib import Path
 from typing import Any
 
+from exit_guard import bundled_files
 from system_config import DEFAULT_PRESET, HERE, Connection
 from system_structure import (
     SspComponent,
@@ -140,7 +141,9 @@ def build_staged_fmu(
         sys.path.insert(0, str(HERE))  # system_fmu_xml, for the slave's to_xml
         try:
             dest.parent.mkdir(parents=True, exist_ok=True)
-            FmuBuilder.build_FMU(staging / script, dest=dest, project_files=files)
+            FmuBuilder.build_FMU(
+                staging / script, dest=dest, project_files=[*files, *bundled_files()]
+            )
         finally:
             # pythonfmu imported the slave from the staging folder; forget it (and the nav
             # FMU's Earth module) so that an FMU run later in this process loads its own.
