@@ -61,9 +61,20 @@ def _triple(
     display: str | None,
     text: str,
     limit: float,
+    below_right_angle: tuple[str, ...] = (),
 ) -> tuple[TruthInput, ...]:
+    """Three inputs of ``group`` within +-``limit``; the axes ``below_right_angle`` within
+    the open (-pi/2, pi/2) instead (where the model divides by their cosine)."""
     return tuple(
-        TruthInput(f"truth.{group}.{axis}", unit, display, text.format(axis=axis), -limit, limit)
+        TruthInput(
+            f"truth.{group}.{axis}",
+            unit,
+            display,
+            text.format(axis=axis),
+            -HALF_PI if axis in below_right_angle else -limit,
+            HALF_PI if axis in below_right_angle else limit,
+            open_range=axis in below_right_angle,
+        )
         for axis in axes
     )
 
@@ -99,6 +110,7 @@ TRUTH_INPUTS: tuple[TruthInput, ...] = (
         "deg",
         "True body-to-NED Euler angle (z-y-x), {axis} [rad]",
         1e3,
+        below_right_angle=("pitch",),
     ),
     *_triple(
         "specific_force",
@@ -118,12 +130,6 @@ TRUTH_INPUTS: tuple[TruthInput, ...] = (
     ),
 )
 """The truth inputs in value-reference order."""
-TRUTH_INPUTS = tuple(
-    TruthInput(t.name, t.unit, t.display, t.description, -HALF_PI, HALF_PI, open_range=True)
-    if t.name == "truth.attitude.pitch"
-    else t
-    for t in TRUTH_INPUTS
-)
 TRUTH_INPUT_NAMES = tuple(t.name for t in TRUTH_INPUTS)
 N_TRUTH = len(TRUTH_INPUTS)
 
