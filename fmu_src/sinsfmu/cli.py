@@ -417,6 +417,24 @@ def _add_model_options(parser: argparse.ArgumentParser) -> None:
     )
 
 
+def _add_run_span_options(parser: argparse.ArgumentParser) -> None:
+    """--stop and --trajectory, which decide together how long a run is (:func:`_trajectory`)."""
+    parser.add_argument(
+        "--stop",
+        type=float,
+        default=None,
+        help="stop time [s] (180; with --trajectory: its end)",
+    )
+    parser.add_argument(
+        "--trajectory",
+        type=Path,
+        default=None,
+        metavar="FILE.csv",
+        help="mode 3 along this trajectory (its columns: sinsfmu.trajectory; "
+        "examples/trajectories/*.csv)",
+    )
+
+
 def make_parser() -> argparse.ArgumentParser:
     parser = argparse.ArgumentParser(
         prog="sinsfmu",
@@ -439,20 +457,7 @@ def make_parser() -> argparse.ArgumentParser:
     sim = commands.add_parser("simulate", help="run the FMU through FMPy and summarise")
     sim.add_argument("--fmu", type=Path, default=None, help=fmu_help)
     _add_model_options(sim)
-    sim.add_argument(
-        "--stop",
-        type=float,
-        default=None,
-        help="stop time [s] (180; with --trajectory: its end)",
-    )
-    sim.add_argument(
-        "--trajectory",
-        type=Path,
-        default=None,
-        metavar="FILE.csv",
-        help="mode 3 along this trajectory (its columns: sinsfmu.trajectory; "
-        "examples/trajectories/*.csv)",
-    )
+    _add_run_span_options(sim)
     sim.add_argument("--step", type=float, default=0.01, help="communication step [s] (0.01)")
     sim.add_argument("--seed", type=int, default=None, help="random seed (the FMU's `seed`)")
     sim.add_argument("--csv", type=Path, default=None, help="write all outputs vs time")
@@ -520,20 +525,7 @@ def make_parser() -> argparse.ArgumentParser:
     )
     mc.add_argument("--fmu", type=Path, default=None, help="FMU file for --engine fmu")
     _add_model_options(mc)
-    mc.add_argument(
-        "--stop",
-        type=float,
-        default=None,
-        help="stop time [s] (180; with --trajectory: its end)",
-    )
-    mc.add_argument(
-        "--trajectory",
-        type=Path,
-        default=None,
-        metavar="FILE.csv",
-        help="mode 3 along this trajectory (its columns: sinsfmu.trajectory; "
-        "examples/trajectories/*.csv)",
-    )
+    _add_run_span_options(mc)
     mc.add_argument("--step", type=float, default=0.01, help="communication step [s] (0.01)")
     mc.add_argument(
         "--record-every",
