@@ -37,7 +37,7 @@ from typing import Any
 import numpy as np
 
 from .covariance import Covariance
-from .discretize import Discretisation, DiscretisationCache, canonical_step
+from .discretize import Discretisation, DiscretisationCache, canonical_step, discretise
 from .model import (
     ERROR_STATE_NAMES,
     LinearSystem,
@@ -262,7 +262,7 @@ class Stepper:
             h, truth = float(key[0]), tuple(float(x) for x in key[1:])
             check_truth(truth)
             system = assemble(self._structure, self.params, np.array(truth, dtype=float))
-            d = DiscretisationCache(system, capacity=1).get(h)
+            d = discretise(system, h)
         else:
             d = self.cache.get(key)
         return d.phi, d.qd
@@ -346,7 +346,7 @@ class Stepper:
         else:
             np.dot(d.transition[:, : self.n_states + 6], self._zu_view, out=self._z_next)
         self._swap()
-        self._covariance.step(self._covariance_key(h) if self.moving else h, d.phi, d.qd)
+        self._covariance.step(self._covariance_key(h), d.phi, d.qd)
         self.time += step_size
         self.steps += 1
 
