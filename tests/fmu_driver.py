@@ -154,6 +154,26 @@ class Instance:
         self.close()
 
 
+def run_with_inputs(
+    fmu: Path | str,
+    start: Mapping[str, Any],
+    inputs: Iterable[Mapping[str, float]],
+    names: Iterable[str],
+    step: float,
+) -> np.ndarray:
+    """One instance of ``fmu`` initialised with ``start``; before step k the inputs
+    ``inputs[k]`` are set; the values of ``names`` after each step, one row per step."""
+    names = list(names)
+    with Instance(fmu, "alone") as inst:
+        inst.initialise(start)
+        rows = []
+        for values in inputs:
+            inst.set(values)
+            inst.step(step)
+            rows.append(inst.get(names))
+    return np.array(rows)
+
+
 def column(name: str) -> int:
     """Index of output ``name`` in :data:`OUTPUT_NAMES` (the order of ``output_array``)."""
     return OUTPUT_NAMES.index(name)

@@ -20,9 +20,9 @@ from typing import Any
 import numpy as np
 import pytest
 from fmpy import read_model_description, simulate_fmu
-from fmpy.fmi2 import FMU2Slave
 from fmpy.ssp.ssd import read_ssd, read_ssv, validate_tree
 from fmpy.validation import validate_fmu
+from fmu_driver import run_with_inputs
 from lxml import etree
 
 from sinsfmu import cli
@@ -154,39 +154,6 @@ def test_libcosim_ssp_osp_fmpy_master_and_container_agree(runs: dict[str, Any]) 
         assert "parameter set" not in (proc.stdout + proc.stderr), proc.stderr[-2000:]
 
 
-def _run_sins_alone(
-    fmu: Path, start: dict[str, Any], inputs: list[dict[str, float]], names: list[str]
-) -> np.ndarray:
-    """SinsErrors alone in FMPy: before step k the inputs ``inputs[k]``; rows after steps."""
-    from fmpy import extract
-
-    description = read_model_description(str(fmu))
-    refs = {v.name: v.valueReference for v in description.modelVariables}
-    slave = FMU2Slave(
-        guid=description.guid,
-        unzipDirectory=extract(str(fmu)),
-        modelIdentifier=description.coSimulation.modelIdentifier,
-        instanceName="alone",
-    )
-    slave.instantiate()
-    for name, value in start.items():
-        kind = BY_NAME[name].type
-        setter = {"Real": slave.setReal, "Integer": slave.setInteger, "Boolean": slave.setBoolean}
-        setter[kind]([refs[name]], [value])
-    slave.setupExperiment(startTime=0.0)
-    slave.enterInitializationMode()
-    slave.exitInitializationMode()
-    rows = []
-    for k, values in enumerate(inputs):
-        for name, value in values.items():
-            slave.setReal([refs[name]], [value])
-        slave.doStep(currentCommunicationPoint=k * STEP, communicationStepSize=STEP)
-        rows.append(slave.getReal([refs[n] for n in names]))
-    slave.terminate()
-    slave.freeInstance()
-    return np.array(rows)
-
-
 def _thermal_bias(t: float, values: dict[str, float]) -> dict[str, float]:
     offset = temperature_at(t, values) - values["temperature.reference"]
     return {
@@ -203,7 +170,7 @@ def test_thermal_ramp_bias_reaches_sinserrors(system: SystemFiles, runs: dict[st
     names = list(OBSERVED["sins"])
     inputs = [_thermal_bias(k * STEP, THERMAL_DEFAULTS) for k in range(STEPS)]
     start = preset(DEFAULT_PRESET).parameters().flat()
-    alone = _run_sins_alone(system.fmus["sins"], start, inputs, names)
+    alone = run_with_inputs(system.fmus["sins"], start, inputs, names, STEP)
     system_run = np.column_stack([sins[n] for n in names])
     _assert_close(system_run, alone, "system vs SinsErrors alone with ramp bias", rtol=1e-9)
     # the bias SinsErrors used in step k is the thermal output at the step's start
@@ -211,7 +178,7 @@ def test_thermal_ramp_bias_reaches_sinserrors(system: SystemFiles, runs: dict[st
         sins["gyro.total_error.x"], [u["gyro.bias_input.x"] for u in inputs], rtol=1e-9, atol=0
     )
     # and it matters: without it the attitude error is far off
-    unbiased = _run_sins_alone(system.fmus["sins"], start, [{}] * STEPS, names)
+    unbiased = run_with_inputs(system.fmus["sins"], start, [{}] * STEPS, names, STEP)
     col = names.index("attitude_error.east")
     effect = np.abs(system_run[-1, col] - unbiased[-1, col])
     assert effect > 1e-3 * np.abs(system_run[-1, col]) and effect > 1e-6

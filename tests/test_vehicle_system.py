@@ -21,15 +21,14 @@ from typing import Any
 
 import numpy as np
 import pytest
-from fmpy import extract, read_model_description, simulate_fmu
-from fmpy.fmi2 import FMU2Slave
+from fmpy import read_model_description, simulate_fmu
 from fmpy.ssp.ssd import read_ssd, validate_tree
 from fmpy.validation import validate_fmu
+from fmu_driver import run_with_inputs
 from lxml import etree
 
 from sinsfmu.trajectory import Trajectory
 from sinsfmu.truth import TRUTH_INPUT_NAMES, TRUTH_INPUTS
-from sinsfmu.variables import BY_NAME
 
 SYSTEM_DIR = Path(__file__).resolve().parents[1] / "examples" / "system"
 sys.path.insert(0, str(SYSTEM_DIR))
@@ -84,32 +83,9 @@ def _held(trajectory_: Trajectory, times: np.ndarray) -> np.ndarray:
 def _run_sins_alone(fmu: Path, start: dict[str, Any], truth: np.ndarray) -> dict[str, np.ndarray]:
     """SinsErrors alone in FMPy: before step k the truth inputs ``truth[k]``; the observed
     outputs after steps 1..N."""
-    description = read_model_description(str(fmu))
-    refs = {v.name: v.valueReference for v in description.modelVariables}
-    slave = FMU2Slave(
-        guid=description.guid,
-        unzipDirectory=extract(str(fmu)),
-        modelIdentifier=description.coSimulation.modelIdentifier,
-        instanceName="alone",
-    )
-    slave.instantiate()
-    setter = {"Real": slave.setReal, "Integer": slave.setInteger, "Boolean": slave.setBoolean}
-    for name, value in start.items():
-        setter[BY_NAME[name].type]([refs[name]], [value])
-    truth_refs = [refs[n] for n in TRUTH_INPUT_NAMES]
-    slave.setReal(truth_refs, list(truth[0]))
-    slave.setupExperiment(startTime=0.0)
-    slave.enterInitializationMode()
-    slave.exitInitializationMode()
     names = list(OBSERVED[SINS])
-    rows = []
-    for k, values in enumerate(truth):
-        slave.setReal(truth_refs, list(values))
-        slave.doStep(currentCommunicationPoint=k * STEP, communicationStepSize=STEP)
-        rows.append(slave.getReal([refs[n] for n in names]))
-    slave.terminate()
-    slave.freeInstance()
-    table = np.array(rows)
+    inputs = [dict(zip(TRUTH_INPUT_NAMES, map(float, row), strict=True)) for row in truth]
+    table = run_with_inputs(fmu, start, inputs, names, STEP)
     return {n: table[:, j] for j, n in enumerate(names)}
 
 
