@@ -24,6 +24,8 @@ BLOCK = 64
 """Steps per block."""
 OPERATOR_CACHE = 8
 """Step sizes whose block operators are kept (each holds 2 x BLOCK n x n matrices)."""
+SIGMA_CHUNK = 8
+"""Steps of a block whose operators and 1-sigma are made at a time, as the block goes."""
 
 
 StepKey = float | tuple[float, ...]
@@ -43,7 +45,9 @@ def _key(value: Any) -> StepKey | None:
 
 
 class BlockOperators:
-    """``A_j = Phi^j`` and ``Q_j`` for j = 1 .. size, for one step size.
+    """``A_j = Phi^j`` and ``Q_j`` for j = 1 .. size, for one step key, built as a block
+    reaches them (:meth:`extend`): a key held for a few steps (mode 3, a truth held over
+    ten master steps) pays for those steps, not for a whole block.
 
     Parameters
     ----------
@@ -56,17 +60,28 @@ class BlockOperators:
     """
 
     def __init__(self, phi: np.ndarray, qd: np.ndarray, rows: np.ndarray, size: int) -> None:
-        n = phi.shape[0]
-        a = np.empty((size, n, n))
-        q = np.empty((size, n, n))
-        a[0], q[0] = phi, qd
-        for j in range(1, size):
+        n, m = phi.shape[0], rows.size
+        self.phi, self.qd, self.rows = phi, qd, rows
+        self.a = np.empty((size, n, n))
+        self.q = np.empty((size, n, n))
+        self.a_rows = np.empty((size, m, n))
+        self.q_diag = np.empty((size, m))
+        self.a[0], self.q[0] = phi, qd
+        self.built = 0
+        self._fill_rows(0)
+
+    def _fill_rows(self, j: int) -> None:
+        self.a_rows[j] = self.a[j][self.rows, :]
+        self.q_diag[j] = self.q[j][self.rows, self.rows]
+        self.built = j + 1
+
+    def extend(self, count: int) -> None:
+        """Make ``A_j``, ``Q_j`` ready for the first ``count`` steps of the block."""
+        phi, qd, a, q = self.phi, self.qd, self.a, self.q
+        for j in range(self.built, min(count, a.shape[0])):
             np.dot(phi, a[j - 1], out=a[j])
             q[j] = phi @ q[j - 1] @ phi.T + qd
-        self.phi, self.qd = phi, qd
-        self.a, self.q = a, q
-        self.a_rows = np.ascontiguousarray(a[:, rows, :])  # (size, m, n)
-        self.q_diag = np.ascontiguousarray(q[:, rows, rows])  # (size, m)
+            self._fill_rows(j)
 
 
 class Covariance:
@@ -115,12 +130,23 @@ class Covariance:
         return ops
 
     def _start_block(self, h: StepKey, ops: BlockOperators) -> None:
-        np.matmul(ops.a_rows, self._base, out=self._rows_tmp)
-        variances = np.einsum("bij,bij->bi", self._rows_tmp, ops.a_rows)
-        variances += ops.q_diag
-        # diag(P) >= 0 up to rounding; abs keeps a rounding residue from making a NaN.
-        np.sqrt(np.abs(variances), out=self._sigma_stack)
         self._block_step, self._block_ops = h, ops
+        self._sigma_ready = 0  # steps of the running block whose 1-sigma are made
+
+    def _block_sigma(self, offset: int) -> np.ndarray:
+        """The 1-sigma after ``offset`` steps of the running block (made a chunk at a time)."""
+        if offset > self._sigma_ready:
+            ops, done = self._block_ops, self._sigma_ready
+            upto = min(self.block, -(-offset // SIGMA_CHUNK) * SIGMA_CHUNK)
+            ops.extend(upto)
+            tmp = self._rows_tmp[done:upto]
+            np.matmul(ops.a_rows[done:upto], self._base, out=tmp)
+            variances = np.einsum("bij,bij->bi", tmp, ops.a_rows[done:upto])
+            variances += ops.q_diag[done:upto]
+            # diag(P) >= 0 up to rounding; abs keeps a rounding residue from making a NaN.
+            np.sqrt(np.abs(variances), out=self._sigma_stack[done:upto])
+            self._sigma_ready = upto
+        return self._sigma_stack[offset - 1]
 
     def step(self, h: StepKey, phi: np.ndarray, qd: np.ndarray) -> None:
         """Advance P by one step with ``phi`` and ``qd``; ``h`` is the step's key (its size
@@ -130,7 +156,7 @@ class Covariance:
         elif h == self._last_step and self.block > 1:
             ops = self._operators(h, phi, qd)
             if self._offset:  # the running block is used up: its end is the new origin
-                self._base = self._block_matrix(ops, self._offset)
+                self._base = self._block_matrix(self._block_ops, self._offset)
             self._start_block(h, ops)
             self._offset = 1
         else:
@@ -138,9 +164,10 @@ class Covariance:
             self._block_step, self._offset = None, 0
             self._refresh_base_sigma()
         self._last_step = h
-        self.sigma = self._sigma_stack[self._offset - 1] if self._offset else self._sigma_base
+        self.sigma = self._block_sigma(self._offset) if self._offset else self._sigma_base
 
     def _block_matrix(self, ops: BlockOperators, offset: int) -> np.ndarray:
+        ops.extend(offset)
         a = ops.a[offset - 1]
         return a @ self._base @ a.T + ops.q[offset - 1]
 
@@ -193,7 +220,7 @@ class Covariance:
                 raise ValueError("covariance state needs the step's operators to restore")
             phi, qd = operators(block_step)
             self._start_block(block_step, self._operators(block_step, phi, qd))
-        self.sigma = self._sigma_stack[offset - 1] if offset else self._sigma_base
+        self.sigma = self._block_sigma(offset) if offset else self._sigma_base
 
 
 def _as_json(key: StepKey | None) -> Any:
